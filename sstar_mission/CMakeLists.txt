@@ -1,25 +1,46 @@
 cmake_minimum_required(VERSION 3.10)
 project(sstar_mission)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS sstar_core)
+find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES sstar_mission_compiler
+  CATKIN_DEPENDS sstar_core
 )
 
-# The mission compiler (no ROS): sources, diagnostics, lexer. The parser,
-# checks, intermediate graph and network builder follow (issue 3).
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+
+# The mission compiler (no ROS): source positions and diagnostics, lexer,
+# parser, catalog (manifests, representations, symbols), units, elaboration
+# into the intermediate graph, and its JSON/DOT exports.
 add_library(sstar_mission_compiler
+  src/compiler/catalog.cpp
+  src/compiler/catalog_file.cpp
+  src/compiler/compile.cpp
   src/compiler/diagnostics.cpp
+  src/compiler/elaborate.cpp
+  src/compiler/ir.cpp
   src/compiler/lexer.cpp
+  src/compiler/netdot.cpp
+  src/compiler/netplan.cpp
+  src/compiler/parser.cpp
   src/compiler/source.cpp
+  src/compiler/units.cpp
 )
 target_include_directories(sstar_mission_compiler PUBLIC include)
+target_link_libraries(sstar_mission_compiler ${catkin_LIBRARIES} yaml-cpp)
 target_compile_features(sstar_mission_compiler PUBLIC cxx_std_17)
 target_compile_options(sstar_mission_compiler PRIVATE -Wall -Wextra)
+add_dependencies(sstar_mission_compiler ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS sstar_mission_compiler
+# The command-line compiler: check a mission, print its graph or network.
+add_executable(sstar_missionc src/tools/missionc.cpp)
+target_link_libraries(sstar_missionc sstar_mission_compiler)
+target_compile_options(sstar_missionc PRIVATE -Wall -Wextra)
+
+install(TARGETS sstar_mission_compiler sstar_missionc
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -29,8 +50,22 @@ install(DIRECTORY include/${PROJECT_NAME}/
 )
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(sstar_mission_test test/diagnostics_test.cpp test/lexer_test.cpp)
+  catkin_add_gtest(sstar_mission_test
+    test/catalog_test.cpp
+    test/diagnostics_test.cpp
+    test/elaborate_test.cpp
+    test/ir_test.cpp
+    test/lexer_test.cpp
+    test/missionc_test.cpp
+    test/netplan_test.cpp
+    test/parser_test.cpp
+    test/units_test.cpp
+  )
   if(TARGET sstar_mission_test)
     target_link_libraries(sstar_mission_test sstar_mission_compiler GTest::gtest_main)
+    add_dependencies(sstar_mission_test sstar_missionc)
+    target_compile_definitions(sstar_mission_test PRIVATE
+      SSTAR_MISSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      SSTAR_MISSIONC="$<TARGET_FILE:sstar_missionc>")
   endif()
 endif()

@@ -231,11 +231,20 @@ void RuleState::onSourceEvent(size_t index, const StatusTransition& tr, Time t) 
   if (complete) fire(t);
 }
 
+bool RuleState::cancelled() const {
+  for (const BehaviourInstance* u : rule_.unless_activated) {
+    if (u->status().activations > 0) return true;
+  }
+  return false;
+}
+
 void RuleState::fire(Time t) {
+  if (cancelled()) return;
   switch (rule_.action) {
     case RuleAction::Activate:
       if (rule_.delay.count() > 0) {
         rt_.timers().at(t + rule_.delay, [this](Time deadline) {
+          if (cancelled()) return;  // the group was stopped during the delay
           Time now = std::max(deadline, rt_.clock().now());
           for (BehaviourInstance* target : rule_.targets) target->activate(now);
         });
@@ -575,6 +584,11 @@ void Network::addRule(TemporalRule rule) {
       if (!mine(t))
         throw ConfigError("temporal rule '" + rule.description +
                           "': a target is not in this network");
+    }
+    for (auto* u : rule.unless_activated) {
+      if (!mine(u))
+        throw ConfigError("temporal rule '" + rule.description +
+                          "': an unless_activated instance is not in this network");
     }
   }
   auto state = std::make_shared<detail::RuleState>(*rt_, std::move(rule));

@@ -164,6 +164,7 @@ class RuleState {
 
  private:
   void fire(Time t);
+  bool cancelled() const;
   Runtime& rt_;
   TemporalRule rule_;
   std::mutex lock_;

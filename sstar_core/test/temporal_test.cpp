@@ -305,3 +305,69 @@ TEST(Temporal, RuleValidation) {
 
 }  // namespace
 }  // namespace sstar_test
+
+namespace sstar_test {
+namespace {
+
+// Stopping a group (a phase that a connector stops): activating its cancel
+// marker disarms the rules inside it, so stopping its running member does not
+// start the member after it, and a delayed activation in flight is dropped.
+TEST(Temporal, UnlessActivatedDisarmsAStoppedGroup) {
+  Fixture f;
+  auto& x = f.timed("G/x", 1.0);
+  auto& y = f.timed("G/y", 1.0);
+  auto& z = f.timed("G/z", 1.0);
+  auto& cancel = f.add(kEndBehaviour, "G/cancel");
+  auto& stopper = f.timed("stopper", 0.5);
+  TemporalRule next;
+  next.sources = {&x};
+  next.event = RuleEvent::Ended;
+  next.action = RuleAction::Activate;
+  next.targets = {&y};
+  next.unless_activated = {&cancel};
+  f.net->addRule(next);
+  TemporalRule later = next;
+  later.targets = {&z};
+  later.delay = seconds(2);
+  f.net->addRule(later);
+  f.rule({&stopper}, RuleEvent::Ended, RuleAction::Activate, {&cancel});
+  f.rule({&stopper}, RuleEvent::Ended, RuleAction::Stop, {&x});
+  f.net->activate(x);
+  f.net->activate(stopper);
+  f.net->runUntil(seconds(5));
+  EXPECT_EQ(x.state(), BehaviourState::Succeeded);
+  EXPECT_TRUE(x.status().stopped);
+  EXPECT_DOUBLE_EQ(endOf(x), 0.5);
+  EXPECT_EQ(y.state(), BehaviourState::Dormant);
+  EXPECT_EQ(z.state(), BehaviourState::Dormant);
+
+  // Without the marker activated the same rules run normally.
+  Fixture g;
+  auto& x2 = g.timed("G/x", 1.0);
+  auto& y2 = g.timed("G/y", 1.0);
+  auto& cancel2 = g.add(kEndBehaviour, "G/cancel");
+  TemporalRule n2;
+  n2.sources = {&x2};
+  n2.event = RuleEvent::Ended;
+  n2.action = RuleAction::Activate;
+  n2.targets = {&y2};
+  n2.unless_activated = {&cancel2};
+  g.net->addRule(n2);
+  g.net->activate(x2);
+  g.net->runUntil(seconds(5));
+  EXPECT_DOUBLE_EQ(startOf(y2), 1.0);
+}
+
+TEST(Temporal, UnlessActivatedMustBeInTheNetwork) {
+  Fixture f, other;
+  auto& a = f.timed("A", 1.0);
+  auto& foreign = other.timed("F", 1.0);
+  TemporalRule r;
+  r.sources = {&a};
+  r.targets = {&a};
+  r.unless_activated = {&foreign};
+  EXPECT_THROW(f.net->addRule(r), ConfigError);
+}
+
+}  // namespace
+}  // namespace sstar_test

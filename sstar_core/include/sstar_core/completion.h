@@ -32,4 +32,10 @@ CompleteNetwork completeNetwork(const BehaviourRegistry& registry,
                                 const std::vector<std::string>& sensors_and_actuators,
                                 const std::vector<std::string>& mission_behaviours);
 
+/// The same over a list of manifests (e.g. a mission compiler's catalog read
+/// from a manifest file, with no behaviour implementations behind it).
+CompleteNetwork completeNetwork(const std::vector<const BehaviourManifest*>& manifests,
+                                const std::vector<std::string>& sensors_and_actuators,
+                                const std::vector<std::string>& mission_behaviours);
+
 }  // namespace sstar

@@ -56,6 +56,11 @@ struct TemporalRule {
   std::vector<BehaviourInstance*> targets;
   Duration delay{0};
   RuleGuard guard = RuleGuard::Always;
+  /// The rule does nothing once any of these has ever been activated. The
+  /// mission compiler uses it to stop a group (a phase or while that a
+  /// connector stops): activating the group's cancel marker disarms every
+  /// rule inside the group, so stopping one member does not start the next.
+  std::vector<BehaviourInstance*> unless_activated;
   /// For the trace and violation records, e.g. "B_Track within B_GoTo".
   std::string description;
 };

@@ -39,6 +39,7 @@ enum class TokenKind : uint8_t {
   RBracket,
   LBrace,
   RBrace,
+  Dot,         ///< . (Representation.field)
   Bang,        ///< !
   AndAnd,      ///< &&
   OrOr,        ///< ||

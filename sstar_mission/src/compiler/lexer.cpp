@@ -56,6 +56,8 @@ const char* tokenKindName(TokenKind k) {
       return "{";
     case TokenKind::RBrace:
       return "}";
+    case TokenKind::Dot:
+      return ".";
     case TokenKind::Bang:
       return "!";
     case TokenKind::AndAnd:
@@ -180,7 +182,7 @@ struct Lexer {
   }
 
   // number = ["-"] digits ["." digits] [("e"|"E") ["+"|"-"] digits] [unit]
-  // unit   = letters, immediately after the number (10cm, 45deg, 2s)
+  // unit   = letters ["/" letters], right after the number (10cm, 45deg, 2s, 0.3m/s)
   void number() {
     uint32_t begin = pos;
     if (peek() == '-') ++pos;
@@ -198,6 +200,11 @@ struct Lexer {
     std::string digits(text.substr(begin, digits_end - begin));
     uint32_t unit_begin = pos;
     while (isNameChar(peek())) ++pos;
+    // A speed: 0.3m/s, 10deg/s ("/" then letters; "//" is a comment).
+    if (pos > unit_begin && peek() == '/' && isNameStart(peek(1))) {
+      ++pos;
+      while (isNameChar(peek())) ++pos;
+    }
     push(TokenKind::Number, begin);
     Token& t = out.back();
     t.number = std::strtod(digits.c_str(), nullptr);
@@ -250,6 +257,8 @@ struct Lexer {
         return one(TokenKind::LBrace);
       case '}':
         return one(TokenKind::RBrace);
+      case '.':
+        return one(TokenKind::Dot);
       case '!':
         return n == '=' ? two(TokenKind::NotEqual) : one(TokenKind::Bang);
       case '=':
@@ -274,7 +283,7 @@ struct Lexer {
     // Anything else: one diagnostic for a run of unexpected bytes.
     while (!atEnd() && !isNameChar(peek()) &&
            std::isspace(static_cast<unsigned char>(peek())) == 0 &&
-           std::strchr(";,()[]{}!=<>&|/-", peek()) == nullptr) {
+           std::strchr(";,()[]{}!=<>&|/-.", peek()) == nullptr) {
       ++pos;
     }
     if (pos == begin) ++pos;

@@ -1,0 +1,128 @@
+// From the intermediate graph to a behaviour network (thesis 5.2-5.3).
+//
+// planNetwork() turns the graph into a NetworkPlan: plain data naming every
+// instance (with its id, behaviour type and bindings), every temporal rule
+// and the supporting and default behaviours. instantiate() creates the plan
+// in an sstar_core::Network; writeNetworkDot() draws it (figure 13). Keeping
+// the plan as data lets the command-line tool show a network for behaviours
+// it only knows by their manifests, and lets the pseudo-behaviour removal
+// (5.2.2) be a rewrite of the plan that tests compare with the original.
+//
+// How the graph's relations become rules (see ir.h for their meaning):
+//   FollowedBy   {ends of every predecessor} Ended -> Activate {target}   (a join)
+//   StartsWith   the target joins every activation of the source (same dispatch)
+//   Within a b   {b} Started -> Activate {a}; {a} Ended -> Stop {b} (b continuous);
+//                {b} Ended -> Violation {a} if a has not ended
+//   During a b   {b} Started -> Activate {a}
+//   StartsAfter  {b} Ended, delay t -> Activate {a}
+//   EndsWith a b {b} Ended -> Stop {a}; {a} Ended -> Violation {b} if b has not ended
+//   EndsDuring   {b} Ended -> Stop {a}; {a} Ended -> Violation {b} if b has not started
+// A Phase or While stands for its Start (activation, "started") and End
+// ("ended"). A While is also its while-ensure behaviour, with the While's id:
+// activated with the Start, stopped when the End ends, inhibiting the
+// prohibited behaviours, evaluating the predicate, and inhibiting the
+// while-ensure behaviours of the blocks around it while it runs (the inner
+// predicate takes precedence, 3.2). Stopping a group activates its cancel
+// marker "<id>/cancel" (which disarms every rule inside it), stops everything
+// running inside it and ends it.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "sstar_core/network.h"
+#include "sstar_core/temporal.h"
+#include "sstar_mission/catalog.h"
+#include "sstar_mission/ir.h"
+
+namespace sstar::mission {
+
+/// What one behaviour parameter is bound to; empty = the manifest's default.
+struct PlanBinding {
+  std::string representation;  ///< "" for a number
+  std::string field;
+  std::optional<double> number;  ///< a number: a SimpleRepresentation "<instance>/<param>"
+};
+
+struct PlanInstance {
+  enum class Role : uint8_t { Mission, Pseudo, WhileEnsure, Cancel, Supporting, Default };
+  std::string id;
+  std::string behaviour;  ///< the type (sstar::Start, sstar::End, sstar::WhileEnsure, ...)
+  Role role = Role::Mission;
+  std::vector<std::optional<PlanBinding>> arguments;  ///< per manifest parameter
+  std::optional<bool> reactive;
+  std::optional<double> period;  ///< seconds
+  std::vector<std::string> incompatible_types;
+  std::vector<std::string> incompatible_instances;
+  std::optional<ir::Expr> predicate;
+  std::string label;
+  ir::NodeId node = ir::kNoNode;  ///< the graph node it comes from
+};
+const char* roleName(PlanInstance::Role r);
+
+struct PlanRule {
+  std::vector<std::string> sources;
+  sstar::RuleEvent event = sstar::RuleEvent::Ended;
+  sstar::RuleAction action = sstar::RuleAction::Activate;
+  std::vector<std::string> targets;
+  double delay = 0;  ///< seconds
+  sstar::RuleGuard guard = sstar::RuleGuard::Always;
+  std::vector<std::string> unless_activated;
+  std::string description;
+};
+
+struct NetworkPlan {
+  std::vector<PlanInstance> instances;  ///< in creation order
+  std::vector<PlanRule> rules;
+  /// Representations the plan binds by name; they must exist in the network
+  /// (numbers are created by it). Sorted.
+  std::vector<std::string> representations;
+  std::string mission_start, mission_end;  ///< ids of the mission's Start and End
+  size_t removed_pseudo = 0;               ///< by the optimisation
+  const PlanInstance* find(const std::string& id) const;
+};
+
+struct PlanOptions {
+  /// Remove the Start/End pseudo-behaviours where the ordering allows (5.2.2).
+  bool optimise = false;
+  /// Add the supporting reactive behaviours (5.3).
+  bool supporting = true;
+  /// The robot's sensors and actuators; empty = the catalog's representations
+  /// with the sensor or actuator role.
+  std::vector<std::string> sensors_and_actuators;
+  /// Overrides the catalog's default behaviour ("-" = none).
+  std::string default_behaviour;
+  /// Supporting behaviour types already running in the target network (the
+  /// executive keeps them across missions): not added again.
+  std::vector<std::string> present;
+};
+
+/// The plan for `graph`, whose behaviours are in `catalog`.
+NetworkPlan planNetwork(const ir::Graph& graph, const Catalog& catalog,
+                        const PlanOptions& options = {});
+
+/// Removes the Start/End pseudo-behaviours that only relay one activation
+/// (5.2.2), rewiring the rules through them; returns how many it removed.
+size_t removePseudoBehaviours(NetworkPlan& plan);
+
+/// What instantiate() made.
+struct Instantiated {
+  std::vector<sstar::BehaviourInstance*> instances;  ///< in plan order
+  sstar::BehaviourInstance* start = nullptr;         ///< activate it to run the mission
+  sstar::BehaviourInstance* end = nullptr;           ///< ends when the mission has
+  sstar::BehaviourInstance* find(const std::string& id) const;
+};
+
+/// Creates the plan's instances and rules in `net`. Throws sstar::ConfigError
+/// (naming the instance or representation) when the network lacks a
+/// representation the plan binds or a behaviour type.
+Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net);
+
+/// The network in the thesis's figure-13 style: behaviours (hexagons),
+/// representations (boxes), status representations, trigger arrows (bold),
+/// reads and writes (thin), inhibitions (dashed), temporal rules (labelled).
+void writeNetworkDot(std::ostream& os, const NetworkPlan& plan, const Catalog& catalog);
+
+}  // namespace sstar::mission

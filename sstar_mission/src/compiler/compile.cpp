@@ -1,0 +1,36 @@
+#include "sstar_mission/compile.h"
+
+#include <chrono>
+
+namespace sstar::mission {
+
+namespace {
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+CompileResult compileMission(const SourceFile& source, const Catalog& catalog, Diagnostics& diags,
+                             const CompileOptions& options) {
+  CompileResult r;
+  r.stats.bytes = source.text().size();
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<Token> tokens = lex(source, diags, options.lexer);
+  r.stats.lex_ms = msSince(t0);
+  r.stats.tokens = tokens.size();
+  t0 = std::chrono::steady_clock::now();
+  ast::Mission mission = parse(tokens, diags, options.parser);
+  r.stats.parse_ms = msSince(t0);
+  tokens.clear();
+  tokens.shrink_to_fit();
+  t0 = std::chrono::steady_clock::now();
+  r.graph = elaborate(mission, catalog, diags, options.elaborate, &r.stats.elaborate);
+  r.stats.elaborate_ms = msSince(t0);
+  r.ok = !diags.hasErrors();
+  r.stats.nodes = r.graph.nodes().size();
+  r.stats.edges = r.graph.edges().size();
+  r.stats.graph_bytes = r.graph.memoryBytes();
+  return r;
+}
+
+}  // namespace sstar::mission

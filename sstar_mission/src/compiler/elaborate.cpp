@@ -1,0 +1,1094 @@
+// Elaboration: name resolution, checks and inlining into the intermediate
+// graph. Two passes over the tree:
+//
+//  1. check: walks the file in text order, keeping the table of phase and
+//     while definitions as it stands at each point (a later definition of a
+//     name shadows the earlier one from there on), resolves every behaviour
+//     call, use and ensure clause once, reports problems, and computes how
+//     many graph nodes each definition expands to;
+//  2. build: only when pass 1 found no error, instantiates the execution
+//     stage, inlining each use from the bindings pass 1 recorded.
+#include "sstar_mission/elaborate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "sstar_mission/units.h"
+
+namespace sstar::mission {
+
+namespace {
+
+using ast::Element;
+
+uint64_t addSat(uint64_t a, uint64_t b) {
+  return a > std::numeric_limits<uint64_t>::max() - b ? std::numeric_limits<uint64_t>::max()
+                                                      : a + b;
+}
+
+bool atomic(const Element& e) {
+  return e.kind == Element::Kind::Call || e.kind == Element::Kind::Use ||
+         e.kind == Element::Kind::Phase || e.kind == Element::Kind::While;
+}
+
+/// A group's extra nodes: the Phase/While node and its Start and End.
+constexpr uint64_t kGroupNodes = 3;
+
+struct Def {
+  std::string name;
+  const ast::PhaseDef* phase = nullptr;
+  const ast::WhileDef* while_block = nullptr;
+  Span name_span;
+  uint64_t size = 0;   ///< nodes of its body when inlined (without its own group nodes)
+  bool bad = false;    ///< has errors or is too big: uses are not reported again
+  const char* kind() const { return phase ? "phase" : "while"; }
+  const ast::Sequence& body() const { return phase ? phase->body : while_block->body; }
+};
+
+struct ResolvedCall {
+  const sstar::BehaviourManifest* manifest = nullptr;
+  std::vector<ir::Argument> arguments;
+};
+
+struct ResolvedEnsure {
+  double period = 0.1;
+  std::optional<ir::Expr> predicate;
+  std::vector<ir::Prohibition> prohibited;
+  std::vector<const ast::EnsureBehaviour*> behaviours;  ///< the required ones
+  std::string predicate_text;
+};
+
+/// What a lowered step looks like from outside: the nodes that start it
+/// (with a delay from the step's activation) and the nodes whose ends end it.
+struct Step {
+  std::vector<std::pair<ir::NodeId, double>> entries;
+  std::vector<ir::NodeId> exits;
+  bool terminates = true;
+};
+
+class Elaborator {
+ public:
+  Elaborator(const Catalog& catalog, Diagnostics& diags, const ElaborateLimits& limits)
+      : catalog_(catalog), diags_(diags), limits_(limits) {}
+
+  ir::Graph run(const ast::Mission& m, ElaborateStats* stats) {
+    collectDefinitions(m);
+    // Pass 1.
+    for (const auto& d : m.declarations) {
+      if (d.phase) define(nullptr, d.phase.get(), nullptr);
+      if (d.while_block) define(nullptr, nullptr, d.while_block.get());
+    }
+    std::vector<const Element*> stage = executionStage(m);
+    uint64_t total = 2;  // the mission's Start and End
+    for (const Element* e : stage) total = addSat(total, check(*e, true));
+    if (m.complete && stage.empty()) {
+      diags_.warning(m.start_kw, "the mission runs nothing: every phase and while in it is only "
+                                 "a definition");
+    }
+    if (total > limits_.max_nodes && !oversized_reported_) {
+      diags_.error(m.start_kw, "the mission expands to " + count(total) +
+                                   " graph nodes once its phases and whiles are inlined; at most " +
+                                   std::to_string(limits_.max_nodes) + " are allowed");
+    }
+    if (stats) {
+      stats->definitions = defs_.size();
+      stats->uses = uses_;
+      stats->calls = calls_.size();
+    }
+    ir::Graph g;
+    g.source_name = diags_.source().name();
+    if (diags_.hasErrors()) return g;
+    // Pass 2.
+    g_ = &g;
+    g.start = newNode(ir::NodeKind::Start, "", m.start_kw, ir::kNoNode);
+    g.end = newNode(ir::NodeKind::End, "", m.end_kw, ir::kNoNode);
+    lowerSequence(stage, ir::kNoNode, g.start, g.end);
+    g.assignIds();
+    checkProhibitions();
+    g_ = nullptr;
+    if (diags_.hasErrors()) return ir::Graph{};
+    return g;
+  }
+
+ private:
+  // --- definitions ------------------------------------------------------------
+  void collectDefinitions(const ast::Mission& m) {
+    for (const auto& d : m.declarations) {
+      if (d.phase) collect(d.phase->name, d.phase->body);
+      if (d.while_block) collect(d.while_block->name, d.while_block->body);
+    }
+    collect(m.body);
+  }
+  void collect(const ast::Name& name, const ast::Sequence& body) {
+    if (!name.words.empty()) all_definitions_[name.words.front()].push_back(name.span);
+    collect(body);
+  }
+  void collect(const ast::Sequence& s) {
+    for (const auto& e : s.items) collect(*e);
+  }
+  void collect(const Element& e) {
+    switch (e.kind) {
+      case Element::Kind::Phase:
+        collect(e.phase->name, e.phase->body);
+        break;
+      case Element::Kind::While:
+        collect(e.while_block->name, e.while_block->body);
+        break;
+      case Element::Kind::StartList:
+      case Element::Kind::EndList:
+      case Element::Kind::Binary:
+        for (const auto& i : e.items) collect(*i);
+        break;
+      default:
+        break;
+    }
+  }
+
+  /// The thesis rules (3.1.3, 3.1.4) for a body without a declaration stage:
+  /// its leading phases are definitions; if what follows is only whiles (and
+  /// phases), all but the last while are definitions too.
+  std::vector<const Element*> executionStage(const ast::Mission& m) {
+    const auto& items = m.body.items;
+    size_t first = 0;
+    while (first < items.size() && items[first]->kind == Element::Kind::Phase) {
+      define(nullptr, items[first]->phase.get(), nullptr);
+      ++first;
+    }
+    bool only_definitions = first < items.size();
+    const Element* last_while = nullptr;
+    for (size_t k = first; k < items.size(); ++k) {
+      if (items[k]->kind == Element::Kind::While) {
+        last_while = items[k].get();
+      } else if (items[k]->kind != Element::Kind::Phase) {
+        only_definitions = false;
+      }
+    }
+    std::vector<const Element*> stage;
+    if (only_definitions && last_while != nullptr) {
+      for (size_t k = first; k < items.size(); ++k) {
+        const Element* e = items[k].get();
+        if (e == last_while) {
+          stage.push_back(e);
+        } else if (e->kind == Element::Kind::Phase) {
+          define(nullptr, e->phase.get(), nullptr);
+        } else {
+          define(nullptr, nullptr, e->while_block.get());
+        }
+      }
+      return stage;
+    }
+    for (size_t k = first; k < items.size(); ++k) stage.push_back(items[k].get());
+    return stage;
+  }
+
+  /// Checks a definition's body and enters it in the table. `site` is the
+  /// inline element when the definition is also used where it stands.
+  Def* define(const Element* site, const ast::PhaseDef* p, const ast::WhileDef* w) {
+    (void)site;
+    const ast::Name& name = p ? p->name : w->name;
+    if (name.words.empty()) return nullptr;
+    auto def = std::make_unique<Def>();
+    def->name = name.words.front();
+    def->phase = p;
+    def->while_block = w;
+    def->name_span = name.span;
+    Def* d = def.get();
+    defs_.push_back(std::move(def));
+    def_of_ast_[p ? static_cast<const void*>(p) : static_cast<const void*>(w)] = d;
+
+    size_t errors_before = diags_.errorCount();
+    defining_.push_back(d);
+    uint64_t size = checkSequence(d->body());
+    if (w) size = addSat(size, checkEnsure(*w));
+    defining_.pop_back();
+    d->size = size;
+    d->bad = diags_.errorCount() > errors_before;
+    if (!d->bad && addSat(size, kGroupNodes) > limits_.max_nodes) {
+      Diagnostic& diag = diags_.error(
+          name.span, std::string(d->kind()) + " '" + d->name + "' expands to " + count(size) +
+                         " graph nodes when inlined; a mission may have at most " +
+                         std::to_string(limits_.max_nodes));
+      Diagnostics::note(diag, name.span,
+                        "every use of a phase or while is a copy of its body (5.1.4), so uses "
+                        "of uses multiply");
+      d->bad = true;
+      oversized_reported_ = true;
+    }
+
+    auto it = table_.find(d->name);
+    if (it != table_.end()) {
+      Diagnostic& diag = diags_.warning(
+          name.span, "redefinition of " + std::string(it->second->kind()) + " '" + d->name +
+                         "': uses after this point mean this definition");
+      Diagnostics::note(diag, it->second->name_span, "the earlier definition is here");
+    }
+    table_[d->name] = d;
+    return d;
+  }
+
+  // --- pass 1: checks and sizes ------------------------------------------------
+  uint64_t checkSequence(const ast::Sequence& s) {
+    uint64_t size = 0;
+    for (const auto& e : s.items) size = addSat(size, check(*e, false));
+    return size;
+  }
+
+  /// Nodes `e` expands to; `wrapped` adds a group when e is not atomic and
+  /// must stand as one operand.
+  uint64_t operand(const Element& e) {
+    uint64_t n = check(e, false);
+    return atomic(e) ? n : addSat(n, kGroupNodes);
+  }
+
+  uint64_t check(const Element& e, bool top_level) {
+    (void)top_level;
+    switch (e.kind) {
+      case Element::Kind::Call:
+        resolveCall(e.call);
+        return 1;
+      case Element::Kind::Use:
+        return checkUse(e);
+      case Element::Kind::StartList:
+      case Element::Kind::EndList: {
+        uint64_t n = 0;
+        for (const auto& i : e.items) n = addSat(n, operand(*i));
+        return n;
+      }
+      case Element::Kind::Binary: {
+        if (e.connector == ast::Connector::StartsAfter && e.delay) {
+          std::string error;
+          auto v = convertUnit(e.delay->value, e.delay->unit, "s", error);
+          if (!v) {
+            diags_.error(e.delay->unit.empty() ? e.delay->span : e.delay->unit_span,
+                         "the delay of 'starts after': " + error);
+          } else if (*v < 0) {
+            diags_.error(e.delay->span, "the delay of 'starts after' cannot be negative");
+          }
+        }
+        return addSat(operand(*e.items[0]), operand(*e.items[1]));
+      }
+      case Element::Kind::Phase: {
+        Def* d = define(&e, e.phase.get(), nullptr);
+        return d ? addSat(d->size, kGroupNodes) : 0;
+      }
+      case Element::Kind::While: {
+        Def* d = define(&e, nullptr, e.while_block.get());
+        return d ? addSat(d->size, kGroupNodes) : 0;
+      }
+    }
+    return 0;
+  }
+
+  uint64_t checkUse(const Element& e) {
+    ++uses_;
+    const std::string& name = e.use.words.front();
+    for (const Def* d : defining_) {
+      if (d->name == name) {
+        Diagnostic& diag = diags_.error(
+            e.use.span, std::string(d->kind()) + " '" + name + "' uses itself; phases and " +
+                            "whiles are inlined, so they cannot be recursive");
+        Diagnostics::note(diag, d->name_span, "its definition starts here");
+        return 0;
+      }
+    }
+    auto it = table_.find(name);
+    if (it != table_.end()) {
+      use_binding_[&e] = it->second;
+      return it->second->bad ? 0 : addSat(it->second->size, kGroupNodes);
+    }
+    auto later = all_definitions_.find(name);
+    if (later != all_definitions_.end()) {
+      Diagnostic& diag = diags_.error(e.use.span, "'" + name + "' is used before its definition");
+      Diagnostics::note(diag, later->second.front(),
+                        "it is defined here; a mission is read once, top to bottom (5.1.4), so "
+                        "define it before its first use");
+      return 0;
+    }
+    Diagnostic& diag = diags_.error(e.use.span, "unknown phase or while '" + name + "'");
+    std::vector<std::string> names;
+    for (const auto& [n, d] : table_) names.push_back(n);
+    std::sort(names.begin(), names.end());
+    std::string guess = didYouMean(name, names);
+    if (!guess.empty()) {
+      Diagnostics::note(diag, e.use.span, "did you mean '" + guess + "'?");
+    } else if (const auto* m = catalog_.findBehaviour(name)) {
+      Diagnostics::note(diag, e.use.span, "to run the behaviour '" + m->name + "', call it: '" +
+                                              name + "()'");
+    }
+    return 0;
+  }
+
+  static std::string count(uint64_t n) {
+    if (n == std::numeric_limits<uint64_t>::max()) return "more than 1.8e19";
+    return std::to_string(n);
+  }
+
+  const sstar::BehaviourManifest* findBehaviour(const ast::Name& name, Span where) {
+    const sstar::BehaviourManifest* m = catalog_.findBehaviour(name.text());
+    if (m) return m;
+    Diagnostic& diag = diags_.error(where, "unknown behaviour '" + name.text() + "'");
+    std::vector<std::string> keys;
+    std::vector<std::string> names = catalog_.behaviourNames();
+    keys.reserve(names.size());
+    for (const auto& n : names) keys.push_back(behaviourKey(n));
+    std::string guess = didYouMean(behaviourKey(name.text()), keys);
+    if (!guess.empty()) {
+      auto at = std::find(keys.begin(), keys.end(), guess) - keys.begin();
+      Diagnostics::note(diag, where, "did you mean '" + names[at] + "'?");
+    } else if (name.words.size() == 1 && table_.count(name.words.front())) {
+      Diagnostics::note(diag, where, "'" + name.words.front() +
+                                         "' is a phase or while: use it without '()'");
+    }
+    return nullptr;
+  }
+
+  std::string paramList(const sstar::BehaviourManifest& m) {
+    std::string out;
+    for (const auto& p : m.params) out += (out.empty() ? "" : ", ") + p.name;
+    return out.empty() ? "none" : out;
+  }
+
+  static std::string kindsText(uint8_t kinds) {
+    std::vector<std::string> parts;
+    if (kinds & sstar::kRepresentationArg) parts.emplace_back("a representation");
+    if (kinds & sstar::kNumberArg) parts.emplace_back("a number");
+    if (kinds & sstar::kSymbolArg) parts.emplace_back("a symbol");
+    std::string out;
+    for (size_t k = 0; k < parts.size(); ++k) {
+      if (k > 0) out += k + 1 == parts.size() ? " or " : ", ";
+      out += parts[k];
+    }
+    return out.empty() ? "nothing" : out;
+  }
+
+  const ResolvedCall& resolveCall(const ast::Call& c) {
+    auto found = calls_.find(&c);
+    if (found != calls_.end()) return found->second;
+    ResolvedCall& r = calls_[&c];
+    const sstar::BehaviourManifest* m = findBehaviour(c.name, c.name.span);
+    if (!m) return r;
+    std::string who = "'" + m->name + "'";
+    bool ok = true;
+    if (c.args.size() > m->params.size()) {
+      const ast::Arg& extra = c.args[m->params.size()];
+      diags_.error(extra.span.begin == extra.span.end ? c.close : extra.span,
+                   who + " takes " + std::to_string(m->params.size()) + " argument" +
+                       (m->params.size() == 1 ? "" : "s") + " (" + paramList(*m) + "), not " +
+                       std::to_string(c.args.size()));
+      ok = false;
+    }
+    for (size_t k = 0; k < m->params.size(); ++k) {
+      const sstar::ParamSpec& p = m->params[k];
+      ir::Argument a;
+      a.param = p.name;
+      a.slot = p.slot;
+      const ast::Arg* arg = k < c.args.size() ? &c.args[k] : nullptr;
+      if (arg == nullptr || arg->kind == ast::Arg::Kind::Empty) {
+        a.kind = ir::Argument::Kind::Default;
+        a.span = arg ? arg->span : c.close;
+        int slot = m->inputIndex(p.slot);
+        bool has_default = p.default_number.has_value() ||
+                           (slot >= 0 && !m->inputs[static_cast<size_t>(slot)].default_rep.empty());
+        if (!has_default) {
+          diags_.error(arg ? (arg->span.begin == arg->span.end ? c.close : arg->span) : c.close,
+                       "argument '" + p.name + "' of " + who +
+                           " has no default; give " + kindsText(p.kinds));
+          ok = false;
+        }
+        r.arguments.push_back(std::move(a));
+        continue;
+      }
+      a.span = arg->span;
+      a.text = std::string(diags_.source().slice(arg->span));
+      if (!resolveArgument(*m, p, *arg, a)) ok = false;
+      r.arguments.push_back(std::move(a));
+    }
+    if (ok) r.manifest = m;
+    return r;
+  }
+
+  bool numberArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p, double value,
+                      const std::string& unit, Span span, Span unit_span, ir::Argument& a) {
+    if ((p.kinds & sstar::kNumberArg) == 0) {
+      diags_.error(span, "argument '" + p.name + "' of '" + m.name + "' takes " +
+                             kindsText(p.kinds) + ", not a number");
+      return false;
+    }
+    std::string error;
+    auto v = convertUnit(value, unit, p.unit, error);
+    if (!v) {
+      Diagnostic& d = diags_.error(unit.empty() ? span : unit_span,
+                                   "argument '" + p.name + "' of '" + m.name + "': " + error);
+      if (!unit.empty() && findUnit(unit) == nullptr) {
+        std::string guess = didYouMean(unit, unitNames());
+        if (!guess.empty()) Diagnostics::note(d, unit_span, "did you mean '" + guess + "'?");
+      }
+      return false;
+    }
+    a.kind = ir::Argument::Kind::Number;
+    a.value = toSI(*v, p.unit);
+    return true;
+  }
+
+  bool slotTypeOk(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p,
+                  const RepresentationInfo& rep, Span span) {
+    int slot = m.inputIndex(p.slot);
+    if (slot < 0) return true;
+    const std::string& want = m.inputs[static_cast<size_t>(slot)].type;
+    if (want.empty() || want == rep.type) return true;
+    diags_.error(span, "argument '" + p.name + "' of '" + m.name + "' needs a " + want +
+                           " representation; '" + rep.name + "' is a " + rep.type);
+    return false;
+  }
+
+  bool resolveArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p,
+                       const ast::Arg& arg, ir::Argument& a) {
+    if (arg.kind == ast::Arg::Kind::Number) {
+      return numberArgument(m, p, arg.number.value, arg.number.unit, arg.span,
+                            arg.number.unit_span, a);
+    }
+    const std::string& name = arg.name.words.front();
+    if (const SymbolInfo* s = catalog_.findSymbol(name); s && arg.field.empty()) {
+      a.symbol = s->name;
+      if (s->kind == SymbolInfo::Kind::Number) {
+        return numberArgument(m, p, s->number, s->unit, arg.span, arg.span, a);
+      }
+      if ((p.kinds & (sstar::kSymbolArg | sstar::kRepresentationArg)) == 0) {
+        diags_.error(arg.span, "argument '" + p.name + "' of '" + m.name + "' takes " +
+                                   kindsText(p.kinds) + ", not the symbol '" + name + "'");
+        return false;
+      }
+      const RepresentationInfo* rep = catalog_.findRepresentation(s->representation);
+      if (rep && !slotTypeOk(m, p, *rep, arg.span)) return false;
+      a.representation = rep ? rep->name : s->representation;
+      if (s->kind == SymbolInfo::Kind::Field) {
+        a.kind = ir::Argument::Kind::Field;
+        a.field = s->field;
+      } else {
+        a.kind = ir::Argument::Kind::Representation;
+      }
+      return true;
+    }
+    const RepresentationInfo* rep = catalog_.findRepresentation(name);
+    if (!rep) {
+      unknownName(arg.name.span, name, "representation or symbol");
+      return false;
+    }
+    if ((p.kinds & sstar::kRepresentationArg) == 0) {
+      diags_.error(arg.span, "argument '" + p.name + "' of '" + m.name + "' takes " +
+                                 kindsText(p.kinds) + ", not the representation '" + rep->name +
+                                 "'");
+      return false;
+    }
+    if (!slotTypeOk(m, p, *rep, arg.span)) return false;
+    a.representation = rep->name;
+    a.kind = ir::Argument::Kind::Representation;
+    if (!arg.field.empty()) {
+      if (!fieldOk(*rep, arg.field, arg.field_span)) return false;
+      a.kind = ir::Argument::Kind::Field;
+      a.field = arg.field;
+    }
+    return true;
+  }
+
+  bool fieldOk(const RepresentationInfo& rep, const std::string& field, Span span) {
+    if (rep.fields.empty()) return true;  // structure not declared: checked at run time
+    for (const auto& f : rep.fields) {
+      if (f.name == field) return true;
+    }
+    Diagnostic& d = diags_.error(span, "'" + rep.name + "' has no field '" + field + "'");
+    std::vector<std::string> names;
+    for (const auto& f : rep.fields) names.push_back(f.name);
+    std::string guess = didYouMean(field, names);
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    Diagnostics::note(d, span, guess.empty() ? "its fields are " + list
+                                             : "did you mean '" + guess + "'?");
+    return false;
+  }
+
+  void unknownName(Span span, const std::string& name, const char* what) {
+    Diagnostic& d = diags_.error(span, std::string("unknown ") + what + " '" + name + "'");
+    std::vector<std::string> names = catalog_.symbolNames();
+    for (auto& r : catalog_.representationNames()) names.push_back(r);
+    std::string guess = didYouMean(name, names);
+    if (!guess.empty()) Diagnostics::note(d, span, "did you mean '" + guess + "'?");
+  }
+
+  // --- ensure clauses -----------------------------------------------------------
+  uint64_t checkEnsure(const ast::WhileDef& w) {
+    ResolvedEnsure& r = ensures_[&w];
+    const ast::EnsureClause& c = w.ensure;
+    if (c.period) {
+      std::string error;
+      auto v = convertUnit(c.period->value, c.period->unit, "s", error);
+      if (!v) {
+        diags_.error(c.period->span, "the period of the ensure clause: " + error);
+      } else if (!(*v > 0) || *v > 86400) {
+        diags_.error(c.period->span, "the period of the ensure clause must be more than 0 s and "
+                                     "at most a day");
+      } else {
+        r.period = *v;
+      }
+    }
+    std::unordered_map<std::string, const ast::EnsureBehaviour*> required, prohibited;
+    uint64_t nodes = 0;
+    for (const auto& b : c.behaviours) {
+      if (b.prohibited) {
+        const auto* m = findBehaviour(b.call.name, b.call.name.span);
+        if (!m) continue;
+        if (!b.call.args.empty()) {
+          diags_.warning(b.call.span, "arguments of a prohibited behaviour are ignored: every "
+                                      "instance of '" +
+                                          m->name + "' is inhibited while '" +
+                                          w.name.text() + "' runs");
+        }
+        if (auto it = required.find(m->name); it != required.end()) {
+          bothRequiredAndProhibited(w, *it->second, b);
+        }
+        prohibited.emplace(m->name, &b);
+        r.prohibited.push_back({m->name, std::string(diags_.source().slice(b.span)), b.span});
+        continue;
+      }
+      const ResolvedCall& rc = resolveCall(b.call);
+      if (!rc.manifest) continue;
+      if (auto it = prohibited.find(rc.manifest->name); it != prohibited.end()) {
+        bothRequiredAndProhibited(w, b, *it->second);
+      }
+      required.emplace(rc.manifest->name, &b);
+      r.behaviours.push_back(&b);
+      ++nodes;
+    }
+    if (c.predicate) {
+      r.predicate_text = std::string(diags_.source().slice(c.predicate->span));
+      auto e = expr(*c.predicate, true);
+      if (e) r.predicate = std::move(*e);
+    }
+    return nodes;
+  }
+
+  void bothRequiredAndProhibited(const ast::WhileDef& w, const ast::EnsureBehaviour& req,
+                                 const ast::EnsureBehaviour& pro) {
+    const ast::EnsureBehaviour& later = req.span.begin > pro.span.begin ? req : pro;
+    const ast::EnsureBehaviour& earlier = &later == &req ? pro : req;
+    Diagnostic& d = diags_.error(later.span, "the ensure clause of while '" + w.name.text() +
+                                                 "' both requires and prohibits '" +
+                                                 req.call.name.text() + "'");
+    Diagnostics::note(d, earlier.span, &earlier == &req ? "required here" : "prohibited here");
+  }
+
+  /// An operand of the predicate, with the unit that bare numbers compared
+  /// with it are written in (`display`) and the unit of its values (`si`).
+  struct Operand {
+    ir::Expr expr;
+    bool is_field = false;
+    std::string display, si, type;
+    bool has_unit = false;  ///< a number written with a unit
+  };
+
+  std::optional<Operand> operandOf(const ast::Arg& a) {
+    Operand o;
+    o.expr.span = a.span;
+    o.expr.text = std::string(diags_.source().slice(a.span));
+    if (a.kind == ast::Arg::Kind::Number) {
+      o.expr.op = ir::Expr::Op::Number;
+      o.expr.number = a.number.value;
+      o.display = a.number.unit;
+      o.has_unit = !a.number.unit.empty();
+      if (o.has_unit && findUnit(a.number.unit) == nullptr) {
+        Diagnostic& d = diags_.error(a.number.unit_span, "unknown unit '" + a.number.unit + "'");
+        std::string guess = didYouMean(a.number.unit, unitNames());
+        if (!guess.empty()) Diagnostics::note(d, a.number.unit_span, "did you mean '" + guess + "'?");
+        return std::nullopt;
+      }
+      return o;
+    }
+    const std::string& name = a.name.words.front();
+    const RepresentationInfo* rep = nullptr;
+    std::string field = a.field;
+    Span field_span = a.field_span;
+    std::string display;
+    if (const SymbolInfo* s = catalog_.findSymbol(name); s && a.field.empty()) {
+      if (s->kind == SymbolInfo::Kind::Number) {
+        o.expr.op = ir::Expr::Op::Number;
+        o.expr.number = s->number;
+        o.display = s->unit;
+        o.has_unit = !s->unit.empty();
+        return o;
+      }
+      rep = catalog_.findRepresentation(s->representation);
+      if (s->kind == SymbolInfo::Kind::Field) field = s->field;
+      display = s->unit;
+      o.expr.representation = rep ? rep->name : s->representation;
+      field_span = a.span;
+    } else {
+      rep = catalog_.findRepresentation(name);
+      if (!rep) {
+        unknownName(a.name.span, name, "representation or symbol");
+        return std::nullopt;
+      }
+      o.expr.representation = rep->name;
+    }
+    if (rep) {
+      if (field.empty()) {
+        if (rep->fields.size() == 1) {
+          field = rep->fields.front().name;
+        } else if (!rep->fields.empty()) {
+          bool has_value = std::any_of(rep->fields.begin(), rep->fields.end(),
+                                       [](const FieldInfo& f) { return f.name == "value"; });
+          if (!has_value) {
+            std::string list;
+            for (const auto& f : rep->fields) list += (list.empty() ? "" : ", ") + f.name;
+            diags_.error(a.span, "which field of '" + rep->name + "'? Write '" + rep->name +
+                                     ".<field>' (" + list + ")");
+            return std::nullopt;
+          }
+          field = "value";
+        }
+      } else if (!fieldOk(*rep, field, field_span)) {
+        return std::nullopt;
+      }
+      for (const auto& f : rep->fields) {
+        if (f.name == field) {
+          o.si = f.unit;
+          o.type = f.type;
+        }
+      }
+    }
+    o.expr.op = ir::Expr::Op::Field;
+    o.expr.field = field.empty() ? "value" : field;
+    o.is_field = true;
+    o.display = display.empty() ? o.si : display;
+    return o;
+  }
+
+  /// Converts a number compared with a field into the field's unit.
+  bool scaleNumber(Operand& number, const Operand& field, Span op_span) {
+    std::string error;
+    if (number.has_unit) {
+      auto v = convertUnit(number.expr.number, number.display, field.si, error);
+      if (!v) {
+        diags_.error(number.expr.span, "comparing " + field.expr.text + ": " + error);
+        return false;
+      }
+      number.expr.number = *v;
+      return true;
+    }
+    if (!field.display.empty() && findUnit(field.display) && findUnit(field.si)) {
+      auto v = convertUnit(number.expr.number, field.display, field.si, error);
+      if (!v) {
+        diags_.error(op_span, "comparing " + field.expr.text + ": " + error);
+        return false;
+      }
+      number.expr.number = *v;
+    }
+    return true;
+  }
+
+  std::optional<ir::Expr> expr(const ast::Predicate& p, bool boolean_context) {
+    ir::Expr out;
+    out.span = p.span;
+    switch (p.kind) {
+      case ast::Predicate::Kind::And:
+      case ast::Predicate::Kind::Or:
+      case ast::Predicate::Kind::Not: {
+        out.op = p.kind == ast::Predicate::Kind::And  ? ir::Expr::Op::And
+                 : p.kind == ast::Predicate::Kind::Or ? ir::Expr::Op::Or
+                                                      : ir::Expr::Op::Not;
+        bool ok = true;
+        for (const auto& ch : p.children) {
+          auto e = expr(*ch, true);
+          if (e) {
+            out.children.push_back(std::move(*e));
+          } else {
+            ok = false;
+          }
+        }
+        if (!ok) return std::nullopt;
+        return out;
+      }
+      case ast::Predicate::Kind::Compare: {
+        auto lhs = operandOf(p.children[0]->operand);
+        auto rhs = operandOf(p.children[1]->operand);
+        if (!lhs || !rhs) return std::nullopt;
+        if (lhs->is_field && !rhs->is_field && !scaleNumber(*rhs, *lhs, p.op_span))
+          return std::nullopt;
+        if (rhs->is_field && !lhs->is_field && !scaleNumber(*lhs, *rhs, p.op_span))
+          return std::nullopt;
+        if (!lhs->is_field && !rhs->is_field) {
+          lhs->expr.number = toSI(lhs->expr.number, lhs->display);
+          rhs->expr.number = toSI(rhs->expr.number, rhs->display);
+        }
+        if (lhs->is_field && rhs->is_field) {
+          const UnitInfo* a = findUnit(lhs->si);
+          const UnitInfo* b = findUnit(rhs->si);
+          if (a && b && std::string(a->dimension) != b->dimension) {
+            diags_.warning(p.op_span, "comparing a " + std::string(a->dimension) + " (" +
+                                          lhs->expr.text + ") with a " + b->dimension + " (" +
+                                          rhs->expr.text + ")");
+          }
+        }
+        bool string_side = lhs->type == "string" || rhs->type == "string";
+        bool number_side = (!lhs->is_field) || (!rhs->is_field);
+        if (string_side && number_side) {
+          diags_.error(p.op_span, "cannot compare the text field " +
+                                      (lhs->type == "string" ? lhs->expr.text : rhs->expr.text) +
+                                      " with a number");
+          return std::nullopt;
+        }
+        static const ir::Expr::Op kOps[] = {ir::Expr::Op::Eq, ir::Expr::Op::Ne, ir::Expr::Op::Lt,
+                                            ir::Expr::Op::Le, ir::Expr::Op::Gt, ir::Expr::Op::Ge};
+        out.op = kOps[static_cast<int>(p.op)];
+        out.children.push_back(std::move(lhs->expr));
+        out.children.push_back(std::move(rhs->expr));
+        return out;
+      }
+      case ast::Predicate::Kind::Operand: {
+        auto o = operandOf(p.operand);
+        if (!o) return std::nullopt;
+        if (boolean_context && (!o->is_field || (!o->type.empty() && o->type != "bool"))) {
+          diags_.error(p.span, o->expr.text + " is not a condition; compare it, e.g. '" +
+                                   o->expr.text + " == 0'");
+          return std::nullopt;
+        }
+        return std::move(o->expr);
+      }
+      case ast::Predicate::Kind::Behaviour:
+        return std::nullopt;  // the parser reported it
+    }
+    return std::nullopt;
+  }
+
+  // --- pass 2: the graph ---------------------------------------------------------
+  ir::NodeId newNode(ir::NodeKind kind, std::string name, Span span, ir::NodeId parent) {
+    ir::Node n;
+    n.kind = kind;
+    n.name = std::move(name);
+    n.span = span;
+    n.parent = parent;
+    ir::NodeId id = g_->add(std::move(n));
+    if (parent != ir::kNoNode) g_->node(parent).members.push_back(id);
+    return id;
+  }
+
+  void link(ir::Relation r, ir::NodeId from, ir::NodeId to, Span span, double delay = 0,
+            bool list = false) {
+    ir::Edge e;
+    e.relation = r;
+    e.from = from;
+    e.to = to;
+    e.span = span;
+    e.delay = delay;
+    e.list = list;
+    g_->link(e);
+  }
+
+  /// A group node with its Start and End; returns the group.
+  ir::NodeId newGroup(ir::NodeKind kind, const std::string& name, Span span, ir::NodeId parent) {
+    ir::NodeId gnode = newNode(kind, name, span, parent);
+    ir::NodeId b = newNode(ir::NodeKind::Start, "", span, gnode);
+    ir::NodeId f = newNode(ir::NodeKind::End, "", span, gnode);
+    g_->node(gnode).begin = b;
+    g_->node(gnode).finish = f;
+    // Start/End are structural, not members in the sequence sense.
+    auto& members = g_->node(gnode).members;
+    members.clear();
+    return gnode;
+  }
+
+  bool terminates(ir::NodeId n) const {
+    return g_->node(n).termination == sstar::Termination::Terminating;
+  }
+
+  /// Links the steps between `begin` and `finish` in sequence; returns whether
+  /// the sequence ends by itself.
+  template <class Items>
+  bool lowerSequence(const Items& items, ir::NodeId parent, ir::NodeId begin, ir::NodeId finish) {
+    std::vector<ir::NodeId> previous = {begin};
+    bool ends = true;
+    const Element* stuck = nullptr;
+    for (const auto& item : items) {
+      const Element& e = *item;
+      if (!ends && stuck != nullptr && !warned_stuck_.count(stuck)) {
+        warned_stuck_.insert(stuck);
+        Diagnostic& d = diags_.warning(
+            stuck->span, "this step never ends by itself (a continuous behaviour that nothing "
+                         "stops), so what follows it never runs");
+        Diagnostics::note(d, e.span, "this never starts");
+      }
+      Step s = lower(e, parent);
+      for (ir::NodeId p : previous) {
+        for (const auto& [entry, delay] : s.entries) {
+          link(ir::Relation::FollowedBy, p, entry, e.span, delay);
+        }
+      }
+      previous = s.exits;
+      if (!s.terminates && ends) stuck = &e;
+      ends = ends && s.terminates;
+    }
+    for (ir::NodeId p : previous) link(ir::Relation::FollowedBy, p, finish, Span{});
+    return ends;
+  }
+
+  /// One operand of a connector or list: a single node, wrapping a composite
+  /// in an anonymous group.
+  ir::NodeId operandNode(const Element& e, ir::NodeId parent) {
+    if (atomic(e)) {
+      Step s = lower(e, parent);
+      return s.entries.front().first;
+    }
+    ir::NodeId gnode = newGroup(ir::NodeKind::Phase, "", e.span, parent);
+    std::vector<const Element*> one = {&e};
+    bool ends = lowerSequence(one, gnode, g_->node(gnode).begin, g_->node(gnode).finish);
+    g_->node(gnode).termination = ends ? sstar::Termination::Terminating
+                                       : sstar::Termination::Continuous;
+    return gnode;
+  }
+
+  Step lower(const Element& e, ir::NodeId parent) {
+    Step s;
+    switch (e.kind) {
+      case Element::Kind::Call: {
+        ir::NodeId n = behaviourNode(e.call, parent, false);
+        s.entries = {{n, 0}};
+        s.exits = {n};
+        s.terminates = terminates(n);
+        return s;
+      }
+      case Element::Kind::Use: {
+        const Def* d = use_binding_.at(&e);
+        ir::NodeId n = instantiate(*d, e.span, parent);
+        s.entries = {{n, 0}};
+        s.exits = {n};
+        s.terminates = terminates(n);
+        return s;
+      }
+      case Element::Kind::Phase:
+      case Element::Kind::While: {
+        const void* key = e.phase ? static_cast<const void*>(e.phase.get())
+                                  : static_cast<const void*>(e.while_block.get());
+        ir::NodeId n = instantiate(*def_of_ast_.at(key), e.span, parent);
+        s.entries = {{n, 0}};
+        s.exits = {n};
+        s.terminates = terminates(n);
+        return s;
+      }
+      case Element::Kind::StartList: {
+        std::vector<ir::NodeId> nodes;
+        for (const auto& i : e.items) nodes.push_back(operandNode(*i, parent));
+        s.entries = {{nodes.front(), 0}};
+        for (size_t k = 1; k < nodes.size(); ++k)
+          link(ir::Relation::StartsWith, nodes.front(), nodes[k], e.span);
+        s.exits = nodes;
+        for (ir::NodeId n : nodes) s.terminates = s.terminates && terminates(n);
+        return s;
+      }
+      case Element::Kind::EndList:
+        return lowerEndList(e, parent);
+      case Element::Kind::Binary:
+        return lowerBinary(e, parent);
+    }
+    return s;
+  }
+
+  Step lowerEndList(const Element& e, ir::NodeId parent) {
+    Step s;
+    std::vector<ir::NodeId> nodes;
+    for (const auto& i : e.items) nodes.push_back(operandNode(*i, parent));
+    std::vector<ir::NodeId> finite, continuous;
+    for (ir::NodeId n : nodes) (terminates(n) ? finite : continuous).push_back(n);
+    bool stagger = finite.size() >= 2;
+    double longest = 0;
+    for (ir::NodeId n : finite) {
+      const auto& est = g_->node(n).duration_estimate;
+      if (!est) stagger = false;
+      longest = std::max(longest, est.value_or(0));
+    }
+    if (stagger) {
+      // Start the shorter ones later, so that all finish together (DESIGN 3.1).
+      for (ir::NodeId n : nodes) {
+        double delay = terminates(n) ? longest - *g_->node(n).duration_estimate : 0;
+        s.entries.emplace_back(n, delay);
+      }
+    } else {
+      s.entries = {{nodes.front(), 0}};
+      for (size_t k = 1; k < nodes.size(); ++k)
+        link(ir::Relation::StartsWith, nodes.front(), nodes[k], e.span);
+    }
+    for (ir::NodeId c : continuous) {
+      for (ir::NodeId f : finite) link(ir::Relation::EndsWith, c, f, e.span, 0, true);
+    }
+    s.exits = nodes;
+    s.terminates = !finite.empty();
+    return s;
+  }
+
+  Step lowerBinary(const Element& e, ir::NodeId parent) {
+    Step s;
+    // Operands in text order, so instance ids follow the text.
+    ir::NodeId a = operandNode(*e.items[0], parent);
+    ir::NodeId b = operandNode(*e.items[1], parent);
+    bool ta = terminates(a), tb = terminates(b);
+    s.exits = {a, b};
+    switch (e.connector) {
+      case ast::Connector::StartsWith:
+        s.entries = {{a, 0}};
+        link(ir::Relation::StartsWith, a, b, e.connector_span);
+        s.terminates = ta && tb;
+        break;
+      case ast::Connector::Within:
+        s.entries = {{b, 0}};
+        link(ir::Relation::Within, a, b, e.connector_span);
+        s.terminates = ta;  // b is stopped when a ends
+        break;
+      case ast::Connector::During:
+        s.entries = {{b, 0}};
+        link(ir::Relation::During, a, b, e.connector_span);
+        s.terminates = ta && tb;
+        break;
+      case ast::Connector::StartsAfter: {
+        double delay = 0;
+        if (e.delay) {
+          std::string error;
+          delay = convertUnit(e.delay->value, e.delay->unit, "s", error).value_or(0);
+        }
+        s.entries = {{b, 0}};
+        link(ir::Relation::StartsAfter, a, b, e.connector_span, delay);
+        s.terminates = ta && tb;
+        break;
+      }
+      case ast::Connector::EndsWith:
+        s.entries = {{a, 0}};
+        link(ir::Relation::StartsWith, a, b, e.connector_span);
+        link(ir::Relation::EndsWith, a, b, e.connector_span);
+        s.terminates = tb;  // a is stopped when b ends
+        break;
+      case ast::Connector::EndsDuring:
+        s.entries = {{a, 0}};
+        link(ir::Relation::StartsWith, a, b, e.connector_span);
+        link(ir::Relation::EndsDuring, a, b, e.connector_span);
+        s.terminates = tb;
+        break;
+    }
+    return s;
+  }
+
+  ir::NodeId behaviourNode(const ast::Call& c, ir::NodeId parent, bool ensure) {
+    const ResolvedCall& r = calls_.at(&c);
+    ir::NodeId n = newNode(ir::NodeKind::Behaviour, r.manifest->name, c.span, parent);
+    ir::Node& node = g_->node(n);
+    node.written = c.name.text();
+    node.arguments = r.arguments;
+    node.termination = r.manifest->termination;
+    if (r.manifest->duration_estimate) node.duration_estimate = toSeconds(*r.manifest->duration_estimate);
+    node.ensure = ensure;
+    return n;
+  }
+
+  ir::NodeId instantiate(const Def& d, Span use_span, ir::NodeId parent) {
+    ir::NodeKind kind = d.phase ? ir::NodeKind::Phase : ir::NodeKind::While;
+    ir::NodeId gnode = newGroup(kind, d.name, use_span, parent);
+    ir::NodeId begin = g_->node(gnode).begin;
+    ir::NodeId finish = g_->node(gnode).finish;
+    const auto& items = d.body().items;
+    bool ends = lowerSequence(items, gnode, begin, finish);
+    g_->node(gnode).termination = ends ? sstar::Termination::Terminating
+                                       : sstar::Termination::Continuous;
+    if (d.while_block) {
+      const ResolvedEnsure& r = ensures_.at(d.while_block);
+      for (const ast::EnsureBehaviour* b : r.behaviours) {
+        ir::NodeId en = behaviourNode(b->call, gnode, true);
+        link(ir::Relation::StartsWith, begin, en, b->span);
+        link(ir::Relation::EndsWith, en, finish, b->span);
+      }
+      ir::Node& w = g_->node(gnode);
+      w.period = r.period;
+      w.predicate = r.predicate;
+      w.prohibited = r.prohibited;
+      w.predicate_text = r.predicate_text;
+      whiles_.push_back(gnode);
+    }
+    return gnode;
+  }
+
+  // --- nested-ensure contradictions ------------------------------------------
+  void descendants(ir::NodeId n, std::vector<ir::NodeId>& out) const {
+    for (ir::NodeId m : g_->node(n).members) {
+      out.push_back(m);
+      descendants(m, out);
+    }
+  }
+
+  void checkProhibitions() {
+    std::set<std::pair<uint32_t, uint32_t>> reported;  // (prohibition, offender) spans
+    for (ir::NodeId w : whiles_) {
+      const ir::Node& wn = g_->node(w);
+      if (wn.prohibited.empty()) continue;
+      std::vector<ir::NodeId> inside;
+      descendants(w, inside);
+      // What encloses w and must run for its whole duration: the ensure
+      // behaviours of every enclosing block.
+      std::vector<ir::NodeId> enclosing;
+      for (ir::NodeId p = wn.parent; p != ir::kNoNode; p = g_->node(p).parent) {
+        for (ir::NodeId m : g_->node(p).members) {
+          if (g_->node(m).ensure) enclosing.push_back(m);
+        }
+      }
+      for (const auto& pro : wn.prohibited) {
+        auto offend = [&](ir::NodeId n, bool outer) {
+          const ir::Node& node = g_->node(n);
+          if (node.kind != ir::NodeKind::Behaviour || node.name != pro.behaviour) return;
+          if (node.ensure && node.parent == w) return;  // reported by the clause check
+          if (!reported.insert({pro.span.begin, node.span.begin}).second) return;
+          const ir::Node& owner = g_->node(node.parent == ir::kNoNode ? w : node.parent);
+          std::string msg;
+          if (node.ensure) {
+            msg = outer ? "while '" + wn.name + "' prohibits '" + node.name +
+                              "', which the enclosing while '" + owner.name + "' requires"
+                        : "while '" + owner.name + "' requires '" + node.name +
+                              "', which the enclosing while '" + wn.name + "' prohibits";
+          } else {
+            msg = "'" + node.written + "' runs inside while '" + wn.name +
+                  "', which prohibits it: it would stay inhibited";
+          }
+          Diagnostic& d = diags_.error(node.span, msg);
+          Diagnostics::note(d, pro.span, "prohibited here, in while '" + wn.name + "'");
+        };
+        for (ir::NodeId n : inside) offend(n, false);
+        for (ir::NodeId n : enclosing) offend(n, true);
+      }
+    }
+  }
+
+  const Catalog& catalog_;
+  Diagnostics& diags_;
+  ElaborateLimits limits_;
+  ir::Graph* g_ = nullptr;
+
+  std::vector<std::unique_ptr<Def>> defs_;
+  std::unordered_map<std::string, Def*> table_;
+  std::unordered_map<std::string, std::vector<Span>> all_definitions_;
+  std::unordered_map<const Element*, Def*> use_binding_;
+  std::unordered_map<const void*, Def*> def_of_ast_;
+  std::vector<const Def*> defining_;
+  std::unordered_map<const ast::Call*, ResolvedCall> calls_;
+  std::unordered_map<const ast::WhileDef*, ResolvedEnsure> ensures_;
+  std::vector<ir::NodeId> whiles_;
+  std::unordered_set<const Element*> warned_stuck_;
+  size_t uses_ = 0;
+  bool oversized_reported_ = false;
+};
+
+}  // namespace
+
+ir::Graph elaborate(const ast::Mission& mission, const Catalog& catalog, Diagnostics& diags,
+                    const ElaborateLimits& limits, ElaborateStats* stats) {
+  Elaborator e(catalog, diags, limits);
+  return e.run(mission, stats);
+}
+
+}  // namespace sstar::mission

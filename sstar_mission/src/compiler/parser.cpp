@@ -1,0 +1,951 @@
+// Recursive-descent parser for the S* mission language; the grammar it
+// implements is in docs/language.md (keep the two in step).
+#include "sstar_mission/parser.h"
+
+#include <algorithm>
+#include <unordered_set>
+
+namespace sstar::mission {
+
+namespace ast {
+
+std::string Name::text() const {
+  std::string out;
+  for (const auto& w : words) {
+    if (!out.empty()) out += ' ';
+    out += w;
+  }
+  return out;
+}
+
+const char* connectorText(Connector c) {
+  switch (c) {
+    case Connector::StartsWith:
+      return "starts with";
+    case Connector::Within:
+      return "within";
+    case Connector::During:
+      return "during";
+    case Connector::StartsAfter:
+      return "starts after";
+    case Connector::EndsWith:
+      return "ends with";
+    case Connector::EndsDuring:
+      return "ends during";
+  }
+  return "?";
+}
+
+const char* opText(Predicate::Op op) {
+  switch (op) {
+    case Predicate::Op::Eq:
+      return "==";
+    case Predicate::Op::Ne:
+      return "!=";
+    case Predicate::Op::Lt:
+      return "<";
+    case Predicate::Op::Le:
+      return "<=";
+    case Predicate::Op::Gt:
+      return ">";
+    case Predicate::Op::Ge:
+      return ">=";
+  }
+  return "?";
+}
+
+}  // namespace ast
+
+namespace {
+
+using namespace ast;
+
+bool isComparison(TokenKind k) {
+  switch (k) {
+    case TokenKind::EqualEqual:
+    case TokenKind::Equal:
+    case TokenKind::NotEqual:
+    case TokenKind::Less:
+    case TokenKind::LessEqual:
+    case TokenKind::Greater:
+    case TokenKind::GreaterEqual:
+      return true;
+    default:
+      return false;
+  }
+}
+
+Predicate::Op comparisonOp(TokenKind k) {
+  switch (k) {
+    case TokenKind::NotEqual:
+      return Predicate::Op::Ne;
+    case TokenKind::Less:
+      return Predicate::Op::Lt;
+    case TokenKind::LessEqual:
+      return Predicate::Op::Le;
+    case TokenKind::Greater:
+      return Predicate::Op::Gt;
+    case TokenKind::GreaterEqual:
+      return Predicate::Op::Ge;
+    default:
+      return Predicate::Op::Eq;
+  }
+}
+
+class Parser {
+ public:
+  Parser(const std::vector<Token>& tokens, Diagnostics& diags, const ParserLimits& limits)
+      : toks_(tokens), diags_(diags), limits_(limits) {
+    if (toks_.empty() || toks_.back().kind != TokenKind::EndOfFile) {
+      eof_.kind = TokenKind::EndOfFile;
+      uint32_t end = toks_.empty() ? 0 : toks_.back().span.end;
+      eof_.span = Span{end, end};
+      owned_ = toks_;
+      owned_.push_back(eof_);
+      tokens_ = &owned_;
+    } else {
+      tokens_ = &toks_;
+    }
+    // Every name the file defines, wherever: a bare word that is one of them
+    // is a phase or while use, which is how `WHERE_AM_I MAKE_PANORAMA` is
+    // told apart from a multi-word behaviour name.
+    const auto& t = *tokens_;
+    for (size_t k = 0; k + 1 < t.size(); ++k) {
+      if ((t[k].kind == TokenKind::KwPhase || t[k].kind == TokenKind::KwWhile) &&
+          t[k + 1].kind == TokenKind::Identifier) {
+        defined_.insert(t[k + 1].text);
+      }
+    }
+  }
+
+  Mission mission() {
+    Mission m;
+    while (!aborted_ && (at(TokenKind::KwPhase) || at(TokenKind::KwWhile))) {
+      Definition def;
+      if (at(TokenKind::KwPhase)) {
+        def.phase = phase();
+      } else {
+        def.while_block = whileBlock();
+      }
+      if (def.phase || def.while_block) m.declarations.push_back(std::move(def));
+      accept(TokenKind::Semicolon);
+    }
+    if (aborted_) return m;
+    if (at(TokenKind::KwStart)) {
+      m.start_kw = advance().span;
+    } else {
+      Diagnostic& d = diags_.error(peek().span, "expected 'start', found " + found());
+      Diagnostics::note(d, peek().span,
+                        "a mission is optional phase and while definitions, then 'start ... end'");
+      // Resume at a later 'start' if there is one; otherwise read on as the body.
+      size_t k = pos_;
+      while (tok(k).kind != TokenKind::EndOfFile && tok(k).kind != TokenKind::KwStart) ++k;
+      if (tok(k).kind == TokenKind::KwStart) {
+        pos_ = k;
+        m.start_kw = advance().span;
+      } else {
+        m.start_kw = peek().span;
+      }
+    }
+    m.body = sequence(TokenKind::KwEnd);
+    if (aborted_) return m;
+    if (at(TokenKind::KwEnd)) {
+      m.end_kw = advance().span;
+      m.complete = true;
+    } else {
+      Diagnostic& d = diags_.error(peek().span, "expected 'end' to finish the mission, found " +
+                                                    found());
+      Diagnostics::note(d, m.start_kw, "the mission's 'start' is here");
+    }
+    if (!at(TokenKind::EndOfFile)) {
+      diags_.error(peek().span, "unexpected " + found() +
+                                    " after 'end': a mission file has one 'start ... end', "
+                                    "with definitions before it");
+    }
+    return m;
+  }
+
+ private:
+  // --- tokens ---------------------------------------------------------------
+  const Token& tok(size_t k) const {
+    const auto& t = *tokens_;
+    return t[std::min(k, t.size() - 1)];
+  }
+  const Token& peek(size_t ahead = 0) const { return tok(pos_ + ahead); }
+  bool at(TokenKind k) const { return peek().kind == k; }
+  const Token& advance() {
+    const Token& t = peek();
+    if (pos_ + 1 < tokens_->size()) ++pos_;
+    return t;
+  }
+  bool accept(TokenKind k) {
+    if (!at(k)) return false;
+    advance();
+    return true;
+  }
+  /// Where a missing token goes: just after the previous token.
+  Span afterPrevious() const {
+    if (pos_ == 0) return Span::at(peek().span.begin);
+    return Span::at(tok(pos_ - 1).span.end);
+  }
+  std::string found() const {
+    const Token& t = peek();
+    switch (t.kind) {
+      case TokenKind::Identifier:
+        return "'" + t.text + "'";
+      case TokenKind::Number:
+        return "the number '" + t.text + "'";
+      default:
+        return describe(t.kind);
+    }
+  }
+  /// Source text of a span, on one line and at most 40 characters.
+  std::string quote(Span s) const {
+    std::string_view text = diags_.source().slice(s);
+    std::string out;
+    bool space = false;
+    for (char c : text) {
+      if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+        space = !out.empty();
+        continue;
+      }
+      if (space) out += ' ';
+      space = false;
+      out += c;
+    }
+    if (out.size() > 40) out = out.substr(0, 37) + "...";
+    return "'" + out + "'";
+  }
+
+  // --- nesting bound ----------------------------------------------------------
+  struct Depth {
+    explicit Depth(Parser& p) : p_(p) {
+      if (++p_.depth_ > p_.limits_.max_depth && !p_.aborted_) {
+        p_.diags_.error(p_.peek().span,
+                        "nesting is deeper than " + std::to_string(p_.limits_.max_depth) +
+                            " levels; the compiler stops reading the mission here");
+        p_.aborted_ = true;
+      }
+    }
+    ~Depth() { --p_.depth_; }
+    bool ok() const { return !p_.aborted_; }
+    Parser& p_;
+  };
+
+  // --- recovery ----------------------------------------------------------------
+  /// Skips at least one token, then to just past the next ';' at this level,
+  /// or to a '}', 'end' or the end of the file.
+  void skipStatement() {
+    int nesting = 0;
+    bool first = true;
+    while (!at(TokenKind::EndOfFile)) {
+      TokenKind k = peek().kind;
+      if (!first && nesting == 0 && (k == TokenKind::RBrace || k == TokenKind::KwEnd)) return;
+      if (k == TokenKind::LBrace) ++nesting;
+      if (k == TokenKind::RBrace && nesting > 0) --nesting;
+      advance();
+      first = false;
+      if (k == TokenKind::Semicolon && nesting == 0) return;
+    }
+  }
+
+  static bool startsElement(TokenKind k) {
+    return k == TokenKind::Identifier || k == TokenKind::LBracket || k == TokenKind::LParen ||
+           k == TokenKind::KwPhase || k == TokenKind::KwWhile;
+  }
+  static bool juxtaposable(const Element& e) {
+    return e.kind == Element::Kind::Use || e.kind == Element::Kind::Phase ||
+           e.kind == Element::Kind::While;
+  }
+
+  // --- sequences ----------------------------------------------------------------
+  Sequence sequence(TokenKind stop) {
+    Sequence seq;
+    seq.span = Span{peek().span.begin, peek().span.begin};
+    const Element* previous = nullptr;
+    bool need_separator = false;
+    while (!aborted_) {
+      if (accept(TokenKind::Semicolon)) {
+        need_separator = false;
+        continue;
+      }
+      if (at(stop) || at(TokenKind::EndOfFile)) break;
+      if (at(TokenKind::KwEnd) || at(TokenKind::RBrace)) {
+        if (stop == TokenKind::RBrace) break;  // the caller reports the missing '}'
+        diags_.error(peek().span, "unexpected '}' with no '{' open");
+        advance();
+        continue;
+      }
+      if (!startsElement(peek().kind)) {
+        diags_.error(peek().span,
+                     "expected a behaviour, a phase or a while, found " + found());
+        skipStatement();
+        need_separator = false;
+        continue;
+      }
+      if (need_separator && previous != nullptr) {
+        Diagnostic& d = diags_.error(
+            afterPrevious(), "expected ';' or a temporal connector after " +
+                                 quote(previous->span) + ", found " + found());
+        Diagnostics::note(d, previous->span,
+                          "only a phase or while use or a definition may be followed by the "
+                          "next step without ';'");
+      }
+      ElementPtr e = chain();
+      if (!e) {
+        skipStatement();
+        need_separator = false;
+        continue;
+      }
+      need_separator = !juxtaposable(*e);
+      seq.span.end = e->span.end;
+      seq.items.push_back(std::move(e));
+      previous = seq.items.back().get();
+    }
+    return seq;
+  }
+
+  std::optional<Connector> connector(Span& where, std::optional<Number>& delay) {
+    const Token& t = peek();
+    where = t.span;
+    switch (t.kind) {
+      case TokenKind::KwWithin:
+        advance();
+        return Connector::Within;
+      case TokenKind::KwDuring:
+        advance();
+        return Connector::During;
+      case TokenKind::KwStarts:
+        advance();
+        if (at(TokenKind::KwWith)) {
+          where = where.to(advance().span);
+          return Connector::StartsWith;
+        }
+        if (at(TokenKind::KwAfter)) {
+          where = where.to(advance().span);
+          if (at(TokenKind::Number)) {
+            const Token& n = advance();
+            delay = Number{n.number, n.unit, n.span, n.unit_span};
+          }
+          return Connector::StartsAfter;
+        }
+        diags_.error(peek().span, "expected 'with' or 'after' after 'starts', found " + found());
+        return Connector::StartsWith;
+      case TokenKind::KwEnds:
+        advance();
+        if (at(TokenKind::KwWith)) {
+          where = where.to(advance().span);
+          return Connector::EndsWith;
+        }
+        if (at(TokenKind::KwDuring)) {
+          where = where.to(advance().span);
+          return Connector::EndsDuring;
+        }
+        diags_.error(peek().span, "expected 'with' or 'during' after 'ends', found " + found());
+        return Connector::EndsWith;
+      case TokenKind::KwWith:
+      case TokenKind::KwAfter:
+        diags_.error(t.span, std::string("'") + t.text +
+                                 "' is part of a connector: 'starts with', 'starts after', "
+                                 "'ends with'");
+        advance();
+        return Connector::StartsWith;
+      default:
+        return std::nullopt;
+    }
+  }
+
+  /// atom { connector atom }, left-associative.
+  ElementPtr chain() {
+    Depth depth(*this);
+    if (!depth.ok()) return nullptr;
+    ElementPtr lhs = atom();
+    if (!lhs) return nullptr;
+    for (;;) {
+      Span where;
+      std::optional<Number> delay;
+      auto c = connector(where, delay);
+      if (!c) break;
+      if (!startsElement(peek().kind)) {
+        diags_.error(peek().span, std::string("expected a behaviour, a phase or a while after '") +
+                                      connectorText(*c) + "', found " + found());
+        return lhs;
+      }
+      ElementPtr rhs = atom();
+      if (!rhs) return lhs;
+      auto bin = std::make_unique<Element>();
+      bin->kind = Element::Kind::Binary;
+      bin->connector = *c;
+      bin->connector_span = where;
+      bin->delay = delay;
+      bin->span = lhs->span.to(rhs->span);
+      bin->items.push_back(std::move(lhs));
+      bin->items.push_back(std::move(rhs));
+      lhs = std::move(bin);
+    }
+    return lhs;
+  }
+
+  bool isDefinedName(const Token& t) const {
+    return t.kind == TokenKind::Identifier && defined_.count(t.text) != 0;
+  }
+
+  /// Words of a name, up to (not including) '(' or a non-name token. A known
+  /// phase or while name not followed by '(' ends the run: it is a use.
+  Name words() {
+    Name n;
+    n.span = peek().span;
+    while (at(TokenKind::Identifier)) {
+      if (!n.words.empty() && isDefinedName(peek()) && peek(1).kind != TokenKind::LParen) break;
+      const Token& w = advance();
+      n.words.push_back(w.text);
+      n.span = n.span.to(w.span);
+    }
+    return n;
+  }
+
+  ElementPtr atom() {
+    Depth depth(*this);
+    if (!depth.ok()) return nullptr;
+    auto e = std::make_unique<Element>();
+    switch (peek().kind) {
+      case TokenKind::Identifier: {
+        if (isDefinedName(peek()) && peek(1).kind != TokenKind::LParen) {
+          e->kind = Element::Kind::Use;
+          const Token& w = advance();
+          e->use.words = {w.text};
+          e->use.span = e->span = w.span;
+          return e;
+        }
+        Name name = words();
+        if (at(TokenKind::LParen)) {
+          e->kind = Element::Kind::Call;
+          e->call = call(std::move(name));
+          e->span = e->call.span;
+          return e;
+        }
+        if (name.words.size() == 1) {
+          // Not a name the file defines: the elaborator says what it may be.
+          e->kind = Element::Kind::Use;
+          e->use = std::move(name);
+          e->span = e->use.span;
+          return e;
+        }
+        Diagnostic& d = diags_.error(afterPrevious(), "expected '(' after '" + name.text() +
+                                                          "', found " + found());
+        Diagnostics::note(d, name.span,
+                          "a behaviour call needs an argument list, even an empty one: '" +
+                              name.text() + "()'; a phase or while use is one word");
+        e->kind = Element::Kind::Call;
+        e->call.name = std::move(name);
+        e->call.span = e->call.name.span;
+        e->call.close = Span::at(e->call.span.end);
+        e->span = e->call.span;
+        return e;
+      }
+      case TokenKind::LBracket:
+        return list(Element::Kind::StartList, TokenKind::RParen);
+      case TokenKind::LParen:
+        return list(Element::Kind::EndList, TokenKind::RBracket);
+      case TokenKind::KwPhase: {
+        e->kind = Element::Kind::Phase;
+        e->phase = phase();
+        if (!e->phase) return nullptr;
+        e->span = e->phase->span;
+        return e;
+      }
+      case TokenKind::KwWhile: {
+        e->kind = Element::Kind::While;
+        e->while_block = whileBlock();
+        if (!e->while_block) return nullptr;
+        e->span = e->while_block->span;
+        return e;
+      }
+      default:
+        diags_.error(peek().span, "expected a behaviour, a phase or a while, found " + found());
+        return nullptr;
+    }
+  }
+
+  Call call(Name name) {
+    Call c;
+    c.name = std::move(name);
+    Span open = advance().span;  // '('
+    c.span = c.name.span.to(open);
+    if (at(TokenKind::RParen)) {
+      c.close = advance().span;
+      c.span = c.span.to(c.close);
+      return c;
+    }
+    for (;;) {
+      Arg a;
+      if (at(TokenKind::Comma) || at(TokenKind::RParen)) {
+        a.kind = Arg::Kind::Empty;
+        a.span = Span{peek().span.begin, peek().span.begin};
+      } else if (at(TokenKind::Number)) {
+        const Token& n = advance();
+        a.kind = Arg::Kind::Number;
+        a.span = n.span;
+        a.number = Number{n.number, n.unit, n.span, n.unit_span};
+      } else if (at(TokenKind::Identifier)) {
+        a = nameArg();
+      } else {
+        Diagnostic& d =
+            diags_.error(peek().span, "expected an argument (a representation, a number or a "
+                                      "symbol), ',' or ')', found " +
+                                          found());
+        Diagnostics::note(d, open, "the arguments of '" + c.name.text() + "' start here");
+        recoverToParen(c);
+        return c;
+      }
+      c.args.push_back(std::move(a));
+      if (accept(TokenKind::Comma)) continue;
+      if (at(TokenKind::RParen)) {
+        c.close = advance().span;
+        c.span = c.span.to(c.close);
+        return c;
+      }
+      Diagnostic& d = diags_.error(peek().span, "expected ',' or ')' after argument " +
+                                                    std::to_string(c.args.size()) + " of '" +
+                                                    c.name.text() + "', found " + found());
+      Diagnostics::note(d, open, "to match this '('");
+      recoverToParen(c);
+      return c;
+    }
+  }
+
+  void recoverToParen(Call& c) {
+    while (!at(TokenKind::EndOfFile) && !at(TokenKind::RParen) && !at(TokenKind::Semicolon) &&
+           !at(TokenKind::RBrace) && !at(TokenKind::KwEnd)) {
+      advance();
+    }
+    if (at(TokenKind::RParen)) {
+      c.close = advance().span;
+    } else {
+      c.close = afterPrevious();
+    }
+    c.span = c.span.to(c.close);
+  }
+
+  /// NAME or NAME '.' FIELD, as an argument or a predicate operand.
+  Arg nameArg() {
+    Arg a;
+    a.kind = Arg::Kind::Name;
+    const Token& w = advance();
+    a.name.words = {w.text};
+    a.name.span = a.span = w.span;
+    if (at(TokenKind::Dot)) {
+      Span dot = advance().span;
+      if (at(TokenKind::Identifier)) {
+        const Token& f = advance();
+        a.field = f.text;
+        a.field_span = f.span;
+        a.span = a.span.to(f.span);
+      } else {
+        diags_.error(peek().span, "expected a field name after '.', found " + found());
+        a.span = a.span.to(dot);
+      }
+    }
+    return a;
+  }
+
+  ElementPtr list(Element::Kind kind, TokenKind close) {
+    Depth depth(*this);
+    if (!depth.ok()) return nullptr;
+    auto e = std::make_unique<Element>();
+    e->kind = kind;
+    const Token& open_tok = advance();
+    e->open = open_tok.span;
+    e->span = open_tok.span;
+    const char* shape = kind == Element::Kind::StartList ? "start-aligned list '[ ... )'"
+                                                         : "end-aligned list '( ... ]'";
+    const char* closer = close == TokenKind::RParen ? "')'" : "']'";
+    TokenKind wrong = close == TokenKind::RParen ? TokenKind::RBracket : TokenKind::RParen;
+    for (;;) {
+      if (at(close) || at(wrong)) {
+        if (e->items.empty()) diags_.error(peek().span, std::string("a ") + shape +
+                                                            " needs at least one member");
+        break;
+      }
+      if (!startsElement(peek().kind)) {
+        Diagnostic& d = diags_.error(peek().span, std::string("expected a member of the ") +
+                                                      shape + ", found " + found());
+        Diagnostics::note(d, e->open, "the list starts here");
+        break;
+      }
+      ElementPtr item = chain();
+      if (!item) break;
+      e->items.push_back(std::move(item));
+      if (accept(TokenKind::Comma)) continue;
+      if (at(close) || at(wrong)) break;
+      Diagnostic& d = diags_.error(afterPrevious(), std::string("expected ',' or ") + closer +
+                                                        " in the " + shape + ", found " + found());
+      Diagnostics::note(d, e->open, std::string("to match this '") +
+                                        (kind == Element::Kind::StartList ? "[" : "(") + "'");
+      break;
+    }
+    if (aborted_) return e;
+    if (at(close)) {
+      e->close = advance().span;
+    } else if (at(wrong)) {
+      Diagnostic& d = diags_.error(peek().span, std::string("a ") + shape + " ends with " +
+                                                    closer + ", found " + found());
+      Diagnostics::note(d, e->open, "the list starts here");
+      e->close = advance().span;
+    } else {
+      // Skip to the closer if it is on this statement; else leave it.
+      size_t k = pos_;
+      while (tok(k).kind != TokenKind::EndOfFile && tok(k).kind != TokenKind::Semicolon &&
+             tok(k).kind != TokenKind::RBrace && tok(k).kind != close)
+        ++k;
+      if (tok(k).kind == close) {
+        pos_ = k;
+        e->close = advance().span;
+      } else {
+        e->close = afterPrevious();
+      }
+    }
+    e->span = e->span.to(e->close);
+    return e;
+  }
+
+  /// `{ sequence }` into `body`; returns false if the '{' is missing.
+  bool block(const char* what, const Name& name, Sequence& body, Span& open, Span& close) {
+    if (!at(TokenKind::LBrace)) {
+      diags_.error(peek().span, std::string("expected '{' to begin the body of ") + what + " '" +
+                                    name.text() + "', found " + found());
+      return false;
+    }
+    open = advance().span;
+    body = sequence(TokenKind::RBrace);
+    if (aborted_) return true;
+    if (at(TokenKind::RBrace)) {
+      close = advance().span;
+    } else {
+      Diagnostic& d = diags_.error(peek().span, std::string("expected '}' to end the body of ") +
+                                                    what + " '" + name.text() + "', found " +
+                                                    found());
+      LineCol lc = diags_.source().lineCol(open.begin);
+      Diagnostics::note(d, open, "to match this '{' at line " + std::to_string(lc.line));
+      close = afterPrevious();
+    }
+    return true;
+  }
+
+  bool definitionName(const char* what, Name& name) {
+    if (!at(TokenKind::Identifier)) {
+      diags_.error(peek().span, std::string("expected the name of the ") + what + " after '" +
+                                    what + "', found " + found());
+      return false;
+    }
+    const Token& w = advance();
+    name.words = {w.text};
+    name.span = w.span;
+    if (at(TokenKind::Identifier)) {
+      diags_.error(peek().span, std::string("a ") + what + " name is one word; found '" +
+                                    peek().text + "' after '" + w.text + "'");
+      while (at(TokenKind::Identifier)) advance();
+    }
+    return true;
+  }
+
+  std::unique_ptr<PhaseDef> phase() {
+    Depth depth(*this);
+    if (!depth.ok()) return nullptr;
+    auto p = std::make_unique<PhaseDef>();
+    Span kw = advance().span;
+    if (!definitionName("phase", p->name)) {
+      skipStatement();
+      return nullptr;
+    }
+    if (!block("phase", p->name, p->body, p->open, p->close)) {
+      skipStatement();
+      return nullptr;
+    }
+    p->span = kw.to(p->close);
+    return p;
+  }
+
+  std::unique_ptr<WhileDef> whileBlock() {
+    Depth depth(*this);
+    if (!depth.ok()) return nullptr;
+    auto w = std::make_unique<WhileDef>();
+    Span kw = advance().span;
+    if (!definitionName("while", w->name)) {
+      skipStatement();
+      return nullptr;
+    }
+    if (!block("while", w->name, w->body, w->open, w->close)) {
+      skipStatement();
+      return nullptr;
+    }
+    w->span = kw.to(w->close);
+    if (aborted_) return w;
+    if (!at(TokenKind::KwEnsure)) {
+      Diagnostic& d = diags_.error(afterPrevious(), "expected 'ensure ( ... )' after the body "
+                                                    "of while '" +
+                                                        w->name.text() + "', found " + found());
+      Diagnostics::note(d, w->name.span, "an empty clause is written 'ensure ()'");
+      return w;
+    }
+    ensure(*w);
+    return w;
+  }
+
+  // --- ensure clauses ---------------------------------------------------------
+  void ensure(WhileDef& w) {
+    EnsureClause& c = w.ensure;
+    Span kw = advance().span;
+    c.span = kw;
+    if (!at(TokenKind::LParen)) {
+      diags_.error(peek().span, "expected '(' after 'ensure', found " + found());
+      return;
+    }
+    Span open = advance().span;
+    if (at(TokenKind::Number)) {
+      TokenKind next = peek(1).kind;
+      bool operand = isComparison(next) || next == TokenKind::AndAnd || next == TokenKind::OrOr ||
+                     next == TokenKind::KwAnd || next == TokenKind::KwOr;
+      if (!operand) {
+        const Token& n = advance();
+        c.period = Number{n.number, n.unit, n.span, n.unit_span};
+      }
+    }
+    bool quiet = false;  // an error inside already said what is wrong
+    if (!at(TokenKind::RParen)) {
+      PredicatePtr p = orExpr();
+      if (aborted_) return;
+      if (p) {
+        split(std::move(p), c);
+      } else {
+        quiet = true;
+      }
+    }
+    if (at(TokenKind::RParen)) {
+      c.span = kw.to(advance().span);
+    } else if (quiet) {
+      int nesting = 0;
+      while (!at(TokenKind::EndOfFile) && !at(TokenKind::Semicolon) && !at(TokenKind::RBrace) &&
+             !at(TokenKind::KwEnd)) {
+        if (at(TokenKind::LParen)) ++nesting;
+        if (at(TokenKind::RParen) && nesting-- == 0) {
+          advance();
+          break;
+        }
+        advance();
+      }
+      c.span = kw.to(afterPrevious());
+    } else {
+      Diagnostic& d = diags_.error(peek().span,
+                                   "expected ')' to end the ensure clause, found " + found());
+      Diagnostics::note(d, open, "to match this '('");
+      while (!at(TokenKind::EndOfFile) && !at(TokenKind::RParen) && !at(TokenKind::Semicolon) &&
+             !at(TokenKind::RBrace) && !at(TokenKind::KwEnd))
+        advance();
+      if (at(TokenKind::RParen)) advance();
+      c.span = kw.to(afterPrevious());
+    }
+    w.span = w.span.to(c.span);
+  }
+
+  /// Moves the top-level behaviour conjuncts into c.behaviours; what is left
+  /// is the boolean predicate.
+  void split(PredicatePtr p, EnsureClause& c) {
+    std::vector<PredicatePtr> conjuncts;
+    flatten(std::move(p), conjuncts);
+    std::vector<PredicatePtr> rest;
+    for (auto& q : conjuncts) {
+      if (q->kind == Predicate::Kind::Behaviour) {
+        c.behaviours.push_back(std::move(*q->behaviour));
+      } else {
+        rejectNestedBehaviours(*q);
+        rest.push_back(std::move(q));
+      }
+    }
+    for (auto& q : rest) {
+      if (!c.predicate) {
+        c.predicate = std::move(q);
+        continue;
+      }
+      auto both = std::make_unique<Predicate>();
+      both->kind = Predicate::Kind::And;
+      both->span = c.predicate->span.to(q->span);
+      both->children.push_back(std::move(c.predicate));
+      both->children.push_back(std::move(q));
+      c.predicate = std::move(both);
+    }
+  }
+  static void flatten(PredicatePtr p, std::vector<PredicatePtr>& out) {
+    if (p->kind == Predicate::Kind::And) {
+      for (auto& ch : p->children) flatten(std::move(ch), out);
+      return;
+    }
+    out.push_back(std::move(p));
+  }
+  void rejectNestedBehaviours(const Predicate& p) {
+    if (p.kind == Predicate::Kind::Behaviour) {
+      diags_.error(p.span, "ensure behaviours (" + quote(p.span) +
+                               ") must be joined to the clause with '&&', not nested under "
+                               "'||', '!' or parentheses");
+      return;
+    }
+    for (const auto& ch : p.children) rejectNestedBehaviours(*ch);
+  }
+
+  PredicatePtr binary(Predicate::Kind kind, PredicatePtr lhs, PredicatePtr rhs) {
+    auto p = std::make_unique<Predicate>();
+    p->kind = kind;
+    p->span = lhs->span.to(rhs->span);
+    p->children.push_back(std::move(lhs));
+    p->children.push_back(std::move(rhs));
+    return p;
+  }
+
+  PredicatePtr orExpr() {
+    Depth depth(*this);
+    if (!depth.ok()) return nullptr;
+    PredicatePtr lhs = andExpr();
+    while (lhs && (at(TokenKind::OrOr) || at(TokenKind::KwOr))) {
+      advance();
+      PredicatePtr rhs = andExpr();
+      if (!rhs) return nullptr;
+      lhs = binary(Predicate::Kind::Or, std::move(lhs), std::move(rhs));
+    }
+    return lhs;
+  }
+
+  PredicatePtr andExpr() {
+    PredicatePtr lhs = unary();
+    while (lhs && (at(TokenKind::AndAnd) || at(TokenKind::KwAnd))) {
+      advance();
+      PredicatePtr rhs = unary();
+      if (!rhs) return nullptr;
+      lhs = binary(Predicate::Kind::And, std::move(lhs), std::move(rhs));
+    }
+    return lhs;
+  }
+
+  PredicatePtr behaviourTerm(Span bang, bool prohibited) {
+    auto p = std::make_unique<Predicate>();
+    p->kind = Predicate::Kind::Behaviour;
+    p->behaviour = std::make_unique<EnsureBehaviour>();
+    Name name = words();
+    if (!at(TokenKind::LParen)) {
+      Diagnostic& d = diags_.error(afterPrevious(), "expected '(' after '" + name.text() +
+                                                        "', found " + found());
+      Diagnostics::note(d, name.span,
+                        "an ensure behaviour is a call, e.g. '" + name.text() + "()'");
+      return nullptr;
+    }
+    p->behaviour->call = call(std::move(name));
+    p->behaviour->prohibited = prohibited;
+    p->behaviour->span = prohibited ? bang.to(p->behaviour->call.span) : p->behaviour->call.span;
+    p->span = p->behaviour->span;
+    return p;
+  }
+
+  PredicatePtr operand() {
+    auto p = std::make_unique<Predicate>();
+    p->kind = Predicate::Kind::Operand;
+    if (at(TokenKind::Number)) {
+      const Token& n = advance();
+      p->operand.kind = Arg::Kind::Number;
+      p->operand.span = n.span;
+      p->operand.number = Number{n.number, n.unit, n.span, n.unit_span};
+    } else if (at(TokenKind::Identifier)) {
+      p->operand = nameArg();
+    } else {
+      diags_.error(peek().span, "expected a representation, a symbol or a number, found " +
+                                    found());
+      return nullptr;
+    }
+    p->span = p->operand.span;
+    return p;
+  }
+
+  PredicatePtr unary() {
+    Depth depth(*this);
+    if (!depth.ok()) return nullptr;
+    switch (peek().kind) {
+      case TokenKind::Bang: {
+        Span bang = advance().span;
+        if (at(TokenKind::Identifier)) return behaviourTerm(bang, true);
+        PredicatePtr inner = unary();
+        if (!inner) return nullptr;
+        auto p = std::make_unique<Predicate>();
+        p->kind = Predicate::Kind::Not;
+        p->span = bang.to(inner->span);
+        p->children.push_back(std::move(inner));
+        return p;
+      }
+      case TokenKind::LParen: {
+        Span open = advance().span;
+        PredicatePtr inner = orExpr();
+        if (!inner) return nullptr;
+        if (!at(TokenKind::RParen)) {
+          Diagnostic& d = diags_.error(peek().span, "expected ')' in the predicate, found " +
+                                                        found());
+          Diagnostics::note(d, open, "to match this '('");
+          return nullptr;
+        }
+        inner->span = open.to(advance().span);
+        return inner;
+      }
+      case TokenKind::Identifier:
+        if (peek(1).kind == TokenKind::Identifier || peek(1).kind == TokenKind::LParen)
+          return behaviourTerm(Span{}, false);
+        [[fallthrough]];
+      case TokenKind::Number: {
+        PredicatePtr lhs = operand();
+        if (!lhs) return nullptr;
+        if (!isComparison(peek().kind)) return lhs;
+        const Token& op = advance();
+        PredicatePtr rhs = operand();
+        if (!rhs) return nullptr;
+        auto p = binary(Predicate::Kind::Compare, std::move(lhs), std::move(rhs));
+        p->op = comparisonOp(op.kind);
+        p->op_span = op.span;
+        if (isComparison(peek().kind)) {
+          diags_.error(peek().span,
+                       "comparisons cannot be chained; join them with '&&' (e.g. 'a < b && b < "
+                       "c')");
+          return nullptr;
+        }
+        return p;
+      }
+      default:
+        diags_.error(peek().span,
+                     "expected an ensure behaviour, '!', a comparison or '(' in the ensure "
+                     "clause, found " +
+                         found());
+        return nullptr;
+    }
+  }
+
+  const std::vector<Token>& toks_;
+  std::vector<Token> owned_;
+  const std::vector<Token>* tokens_ = nullptr;
+  Token eof_;
+  Diagnostics& diags_;
+  ParserLimits limits_;
+  size_t pos_ = 0;
+  size_t depth_ = 0;
+  bool aborted_ = false;
+  std::unordered_set<std::string> defined_;
+};
+
+}  // namespace
+
+ast::Mission parse(const std::vector<Token>& tokens, Diagnostics& diags,
+                   const ParserLimits& limits) {
+  Parser p(tokens, diags, limits);
+  return p.mission();
+}
+
+ast::Mission parse(const SourceFile& source, Diagnostics& diags, const LexerLimits& lexer,
+                   const ParserLimits& parser) {
+  std::vector<Token> tokens = lex(source, diags, lexer);
+  return parse(tokens, diags, parser);
+}
+
+}  // namespace sstar::mission

@@ -1,0 +1,82 @@
+#include "sstar_mission/units.h"
+
+#include <cmath>
+
+namespace sstar::mission {
+
+namespace {
+std::string withArticle(const std::string& noun) {
+  bool vowel = !noun.empty() && std::string("aeiou").find(noun[0]) != std::string::npos;
+  return (vowel ? "an " : "a ") + noun;
+}
+constexpr double kPi = 3.14159265358979323846;
+constexpr UnitInfo kUnits[] = {
+    {"", "dimensionless", 1.0},
+    {"m", "length", 1.0},
+    {"cm", "length", 0.01},
+    {"mm", "length", 0.001},
+    {"km", "length", 1000.0},
+    {"rad", "angle", 1.0},
+    {"deg", "angle", kPi / 180.0},
+    {"s", "time", 1.0},
+    {"ms", "time", 0.001},
+    {"min", "time", 60.0},
+    {"m/s", "speed", 1.0},
+    {"cm/s", "speed", 0.01},
+    {"rad/s", "angular speed", 1.0},
+    {"deg/s", "angular speed", kPi / 180.0},
+};
+}  // namespace
+
+const UnitInfo* findUnit(const std::string& name) {
+  for (const auto& u : kUnits) {
+    if (name == u.name) return &u;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> unitNames() {
+  std::vector<std::string> out;
+  for (const auto& u : kUnits) {
+    if (*u.name != '\0') out.emplace_back(u.name);
+  }
+  return out;
+}
+
+std::optional<double> convertUnit(double value, const std::string& from, const std::string& to,
+                                  std::string& error) {
+  const UnitInfo* target = findUnit(to);
+  if (target == nullptr) {
+    error = "unknown unit '" + to + "'";
+    return std::nullopt;
+  }
+  if (from.empty()) return value;
+  const UnitInfo* source = findUnit(from);
+  if (source == nullptr) {
+    error = "unknown unit '" + from + "'";
+    return std::nullopt;
+  }
+  if (std::string(source->dimension) != target->dimension) {
+    if (*target->name == '\0') {
+      error = "a plain number is expected here, not " + withArticle(source->dimension) +
+              " in '" + from + "'";
+    } else {
+      error = withArticle(target->dimension) + " is expected here (in '" + to + "'), not " +
+              withArticle(source->dimension) + " in '" + from + "'";
+    }
+    return std::nullopt;
+  }
+  double out = value * source->to_si / target->to_si;
+  if (!std::isfinite(out)) {
+    error = "the value is out of range after conversion to '" + to + "'";
+    return std::nullopt;
+  }
+  return out;
+}
+
+double toSI(double value, const std::string& unit) {
+  const UnitInfo* u = findUnit(unit);
+  return u == nullptr ? value : value * u->to_si;
+}
+
+}  // namespace sstar::mission
