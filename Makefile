@@ -8,7 +8,7 @@
 #   make bench   build and run the benchmarks
 #   make lint    catkin_lint -W1 over all packages
 #   make asan    build and run the unit tests under AddressSanitizer + UBSan (build_asan/)
-#   make fuzz    fuzz the mission compiler's front end (FUZZ_SECONDS, default 60)
+#   make fuzz    fuzz the whole mission compiler (FUZZ_SECONDS, default 60)
 
 SHELL := /bin/bash
 ROOT := $(CURDIR)
@@ -57,8 +57,9 @@ lint:
 
 bench:
 	@scripts/deps.sh bench
-	$(CATKIN_MAKE) $(CATKIN_ARGS) sstar_core_bench
+	$(CATKIN_MAKE) $(CATKIN_ARGS) sstar_core_bench sstar_mission_bench
 	devel/lib/sstar_core/sstar_core_bench
+	devel/lib/sstar_mission/sstar_mission_bench
 
 # Every catkin_make call must repeat the devel prefix, or catkin_make falls
 # back to devel/ and overwrites the main build's devel space.
@@ -75,15 +76,25 @@ asan:
 	-UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 $(ASAN_CATKIN) run_tests
 	catkin_test_results --verbose build_asan/test_results
 
-# libFuzzer over the mission compiler's front end, with ASan + UBSan (clang).
+# libFuzzer over the whole mission compiler, with ASan + UBSan (clang).
 FUZZ_SECONDS ?= 60
 FUZZ_DIR := build_fuzz
-FUZZ_SOURCES := $(wildcard sstar_mission/src/compiler/*.cpp) sstar_mission/fuzz/compiler_fuzzer.cpp
+FUZZ_SOURCES := $(wildcard sstar_mission/src/compiler/*.cpp) $(wildcard sstar_core/src/*.cpp) \
+  sstar_mission/fuzz/compiler_fuzzer.cpp
+FUZZ_OBJECTS := $(patsubst %.cpp,$(FUZZ_DIR)/obj/%.o,$(FUZZ_SOURCES))
+FUZZ_CXX := clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined \
+  -fno-sanitize-recover=undefined
+$(FUZZ_DIR)/obj/%.o: %.cpp $(wildcard sstar_mission/include/sstar_mission/*.h) \
+    $(wildcard sstar_core/include/sstar_core/*.h) $(wildcard sstar_core/src/*.h)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CXX) -Isstar_mission/include -Isstar_core/include -Isstar_core/src \
+	  '-DSSTAR_MISSION_DIR="$(ROOT)/sstar_mission"' -c $< -o $@
+$(FUZZ_DIR)/compiler_fuzzer: $(FUZZ_OBJECTS)
+	$(FUZZ_CXX) $^ -lyaml-cpp -pthread -o $@
 fuzz:
 	@scripts/deps.sh fuzz
+	$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_DIR)/compiler_fuzzer
 	mkdir -p $(FUZZ_DIR)/corpus
-	clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-	  -Isstar_mission/include $(FUZZ_SOURCES) -o $(FUZZ_DIR)/compiler_fuzzer
 	$(FUZZ_DIR)/compiler_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
 	  -print_final_stats=1 $(FUZZ_DIR)/corpus sstar_mission/fuzz/corpus
 

@@ -14,7 +14,7 @@ build=(build-essential cmake catkin python3-catkin-pkg python3-empy ros-core-dev
 test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-rt-dev graphviz)
 bench=("${build[@]}" libbenchmark-dev)
 demo=("${build[@]}")
-fuzz=(clang libclang-rt-dev)
+fuzz=(clang libclang-rt-dev libyaml-cpp-dev)
 
 wanted=()
 for group in "$@"; do

@@ -69,3 +69,9 @@ if(CATKIN_ENABLE_TESTING)
       SSTAR_MISSIONC="$<TARGET_FILE:sstar_missionc>")
   endif()
 endif()
+
+# Benchmark harness (make bench): built on request only, never installed.
+# A benchmark is run from the devel space, not installed.
+#catkin_lint: ignore uninstalled_target
+add_executable(sstar_mission_bench EXCLUDE_FROM_ALL bench/compiler_bench.cpp)
+target_link_libraries(sstar_mission_bench sstar_mission_compiler)

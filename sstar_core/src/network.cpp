@@ -308,8 +308,9 @@ Runtime::~Runtime() {
     }
     inst->daemons_.clear();
   }
-  for (auto& [rep, set] : daemons) {
-    rep->removeWatchersIf([&set](const Watcher* w) { return set.count(w) != 0; });
+  for (auto& entry : daemons) {
+    const auto& set = entry.second;  // not a structured binding: C++17 lambdas cannot capture one
+    entry.first->removeWatchersIf([&set](const Watcher* w) { return set.count(w) != 0; });
   }
 }
 

@@ -1,19 +1,58 @@
-// libFuzzer target over the mission compiler's front end (so far: source,
-// lexer, diagnostics; the parser and checks join as they land). Built with
-// clang and ASan + UBSan by `make fuzz` (a short run is part of `make test`).
+// libFuzzer target over the whole mission compiler: lexer, parser,
+// elaboration against the thesis catalog, the intermediate graph's exports,
+// the network planner and the pseudo-behaviour removal. Built with clang and
+// ASan + UBSan by `make fuzz` (a short run is part of `make test`).
 // Invariants checked on every input, beyond "no crash, no hang":
-//  - the token stream ends with exactly one EndOfFile;
-//  - token spans are in order, non-overlapping and inside the text;
-//  - every diagnostic points inside the text (or at its end) and renders.
+//  - the token stream ends with exactly one EndOfFile; token spans are in
+//    order, non-overlapping and inside the text;
+//  - every diagnostic points inside the text (or at its end) and renders;
+//  - a mission that compiles has unique instance ids, every edge joins two
+//    nodes of the graph and is listed in both nodes' links, and its plan
+//    names only instances it creates.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
 #include <string>
 
-#include "sstar_mission/lexer.h"
+#include "sstar_mission/compile.h"
+#include "sstar_mission/netplan.h"
+
+namespace {
+
+using namespace sstar::mission;
+
+Catalog* catalog = nullptr;
+
+void load(const std::string& path, bool manifest) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  SourceFile f(path, ss.str());
+  Diagnostics d(f);
+  bool ok = manifest ? loadManifestFile(f, *catalog, d) : loadSymbolFile(f, *catalog, d);
+  if (!ok) {
+    d.render(std::cerr);
+    std::abort();
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  catalog = new Catalog;
+  const std::string dir = SSTAR_MISSION_DIR "/missions/";
+  load(dir + "thesis.manifest.yaml", true);
+  load(dir + "figure9.manifest.yaml", true);
+  load(dir + "thesis.symbols.yaml", false);
+  load(dir + "figure9.symbols.yaml", false);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace sstar::mission;
   SourceFile src("fuzz.sstar", std::string(reinterpret_cast<const char*>(data), size));
   Diagnostics diags(src);
   LexerLimits limits;
@@ -28,9 +67,54 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (t.kind == TokenKind::Identifier && t.text.size() > limits.max_name_length) std::abort();
     prev_end = t.span.end;
   }
-  for (const auto& d : diags.all()) {
-    if (d.span.begin > size) std::abort();
+
+  Diagnostics full(src);
+  CompileOptions options;
+  options.lexer = limits;
+  options.elaborate.max_nodes = 20000;  // keep each input fast
+  CompileResult r = compileMission(src, *catalog, full, options);
+  for (const auto* ds : {&diags, &full}) {
+    for (const auto& d : ds->all()) {
+      if (d.span.begin > size || d.span.end > size + 1) std::abort();
+    }
+    (void)ds->rendered();
   }
-  (void)diags.rendered();
+  if (!r.ok) return 0;
+
+  const ir::Graph& g = r.graph;
+  std::set<std::string> ids;
+  for (const auto& n : g.nodes()) {
+    if (n.id.empty() || !ids.insert(n.id).second) std::abort();
+  }
+  for (uint32_t e = 0; e < g.edges().size(); ++e) {
+    const ir::Edge& edge = g.edges()[e];
+    if (edge.from >= g.nodes().size() || edge.to >= g.nodes().size()) std::abort();
+    const auto& out = g.node(edge.from).out;
+    const auto& in = g.node(edge.to).in;
+    if (std::find(out.begin(), out.end(), e) == out.end()) std::abort();
+    if (std::find(in.begin(), in.end(), e) == in.end()) std::abort();
+  }
+  std::ostringstream sink;
+  ir::writeJson(sink, g, src);
+  ir::writeDot(sink, g);
+
+  for (bool optimise : {false, true}) {
+    PlanOptions po;
+    po.optimise = optimise;
+    NetworkPlan plan = planNetwork(g, *catalog, po);
+    std::set<std::string> made;
+    for (const auto& i : plan.instances) {
+      if (!made.insert(i.id).second) std::abort();
+    }
+    for (const auto& rule : plan.rules) {
+      for (const auto* list : {&rule.sources, &rule.targets, &rule.unless_activated}) {
+        for (const auto& id : *list) {
+          if (!made.count(id)) std::abort();
+        }
+      }
+      if (rule.sources.empty() || rule.targets.empty()) std::abort();
+    }
+    writeNetworkDot(sink, plan, *catalog);
+  }
   return 0;
 }

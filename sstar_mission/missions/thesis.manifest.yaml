@@ -151,8 +151,11 @@ behaviours:
     params:
       - {name: target, slot: target, kinds: [symbol, representation]}
   - name: TrackTarget
-    description: Keep the camera on the target and its position up to date.
-    termination: continuous
+    description: >-
+      Keep the camera on the target and its position up to date; ends when the
+      target is marked analysed (so that the 5.5.3 missions' `[GoToTarget,
+      TrackTarget)` steps end and the next target's scan starts).
+    termination: terminating
     period: 0.1
     inputs:
       - {name: target, type: TargetList, default: TargetList}

@@ -50,13 +50,12 @@ struct Loaded {
 };
 
 // Expects exactly one error, at `where` ("m.yaml:3:5"), saying `says`.
-#define EXPECT_ONE_ERROR(loaded, where, says)                                 \
-  do {                                                                        \
-    EXPECT_FALSE((loaded).ok);                                                \
-    EXPECT_EQ((loaded).diags.errorCount(), 1u) << (loaded).text();            \
-    EXPECT_NE((loaded).text().find(std::string(where) + ": error: " + (says)), \
-              std::string::npos)                                              \
-        << (loaded).text();                                                   \
+#define EXPECT_ONE_ERROR(loaded, where, says)                                                     \
+  do {                                                                                            \
+    EXPECT_FALSE((loaded).ok);                                                                    \
+    EXPECT_EQ((loaded).diags.errorCount(), 1u) << (loaded).text();                                \
+    EXPECT_NE((loaded).text().find(std::string(where) + ": error: " + (says)), std::string::npos) \
+        << (loaded).text();                                                                       \
   } while (0)
 
 // Expects every one of `expected` in the rendered diagnostics; prints them once if not.
@@ -201,11 +200,10 @@ struct Files {
   Diagnostics manifest_diags, symbols_diags;
   Catalog catalog;
   Files(const std::string& stem)
-      : manifest_src(stem + ".manifest.yaml",
-                     readFile(std::string(SSTAR_MISSION_DIR) + "/missions/" + stem +
-                              ".manifest.yaml")),
-        symbols_src(stem + ".symbols.yaml", readFile(std::string(SSTAR_MISSION_DIR) +
-                                                     "/missions/" + stem + ".symbols.yaml")),
+      : manifest_src(stem + ".manifest.yaml", readFile(std::string(SSTAR_MISSION_DIR) +
+                                                       "/missions/" + stem + ".manifest.yaml")),
+        symbols_src(stem + ".symbols.yaml", readFile(std::string(SSTAR_MISSION_DIR) + "/missions/" +
+                                                     stem + ".symbols.yaml")),
         manifest_diags(manifest_src),
         symbols_diags(symbols_src) {
     EXPECT_FALSE(manifest_src.text().empty()) << stem;
@@ -454,25 +452,26 @@ representations:
   EXPECT_FALSE(l.ok);
   const std::string t = l.text();
   EXPECT_EQ(l.diags.errorCount(), 8u) << t;
-  expectAll(l, {
-           "m.yaml:3:15: error: 'reactive' must be true or false, found 'maybe'",
-           "m.yaml:4:13: error: 'period' must be a number of seconds, found the string '0.1'",
-           "m.yaml:5:24: error: 'duration_estimate' must be a number of seconds, found a list",
-           "m.yaml:6:13: error: 'inputs' must be a list ('- ...' lines or [a, b]), found a map",
-           "m.yaml:7:19: error: 'incompatible' must be a list ('- ...' lines or [a, b]), found "
-           "'Collide'",
-           "m.yaml:8:11: error: 'name' must be text, found a list",
-           "m.yaml:9:5: error: a behaviour must be a map of keys (such as 'name: ...'), found "
-           "'Turn'",
-           "m.yaml:12:51: error: 'description' must be text, found a map",
-            });
+  expectAll(
+      l, {
+             "m.yaml:3:15: error: 'reactive' must be true or false, found 'maybe'",
+             "m.yaml:4:13: error: 'period' must be a number of seconds, found the string '0.1'",
+             "m.yaml:5:24: error: 'duration_estimate' must be a number of seconds, found a list",
+             "m.yaml:6:13: error: 'inputs' must be a list ('- ...' lines or [a, b]), found a map",
+             "m.yaml:7:19: error: 'incompatible' must be a list ('- ...' lines or [a, b]), found "
+             "'Collide'",
+             "m.yaml:8:11: error: 'name' must be text, found a list",
+             "m.yaml:9:5: error: a behaviour must be a map of keys (such as 'name: ...'), found "
+             "'Turn'",
+             "m.yaml:12:51: error: 'description' must be text, found a map",
+         });
   EXPECT_EQ(l.catalog.findBehaviour("Wander"), nullptr);  // entries with problems are left out
   EXPECT_EQ(l.catalog.findRepresentation("Pose"), nullptr);
 }
 
 TEST(CatalogFileError, MissingRequiredKeys) {
   Loaded l(R"(representations:
-  - {name: Pose, fields: [{name: x}, {type: int}]}
+  - {name: Pose, fields: [{name: x, unit: m}, {type: int}]}
   - role: sensor
 behaviours:
   - description: nameless
@@ -481,15 +480,14 @@ behaviours:
 )");
   EXPECT_FALSE(l.ok);
   const std::string t = l.text();
-  EXPECT_EQ(l.diags.errorCount(), 6u) << t;
+  EXPECT_EQ(l.diags.errorCount(), 5u) << t;
   expectAll(l, {
-           "m.yaml:2:27: error: a field needs a 'type'",
-           "m.yaml:2:38: error: a field needs a 'name'",
-           "m.yaml:3:5: error: a representation needs a 'name'",
-           "m.yaml:5:5: error: a behaviour needs a 'name'",
-           "m.yaml:6:14: error: an input needs a 'name'",
-           "m.yaml:7:14: error: a parameter needs a 'name'",
-            });
+                   "m.yaml:2:47: error: a field needs a 'name'",
+                   "m.yaml:3:5: error: a representation needs a 'name'",
+                   "m.yaml:5:5: error: a behaviour needs a 'name'",
+                   "m.yaml:6:14: error: an input needs a 'name'",
+                   "m.yaml:7:14: error: a parameter needs a 'name'",
+               });
 }
 
 TEST(CatalogFileError, DuplicateNames) {
@@ -506,17 +504,18 @@ behaviours:
   EXPECT_FALSE(l.ok);
   const std::string t = l.text();
   EXPECT_EQ(l.diags.errorCount(), 5u) << t;
-  expectAll(l, {
-           "m.yaml:3:12: error: representation 'Pose' is declared twice",
-           "m.yaml:2:12: note: first declared here",
-           "m.yaml:4:12: error: representation 'R_Pose' cannot be told apart from 'Pose'",
-           "m.yaml:7:12: error: behaviour 'GoToTarget' is declared twice",
-           "m.yaml:8:12: error: behaviour 'B_GoToTargetBehaviour' cannot be told apart from "
-           "'GoToTarget' (spaces, case, '_', a 'B_' prefix and a 'Behaviour' suffix are ignored",
-           "m.yaml:6:12: note: 'GoToTarget' is declared here",
-           "m.yaml:9:18: error: key 'name' appears twice in a behaviour",
-           "m.yaml:9:6: note: first given here",
-            });
+  expectAll(
+      l, {
+             "m.yaml:3:12: error: representation 'Pose' is declared twice",
+             "m.yaml:2:12: note: first declared here",
+             "m.yaml:4:12: error: representation 'R_Pose' cannot be told apart from 'Pose'",
+             "m.yaml:7:12: error: behaviour 'GoToTarget' is declared twice",
+             "m.yaml:8:12: error: behaviour 'B_GoToTargetBehaviour' cannot be told apart from "
+             "'GoToTarget' (spaces, case, '_', a 'B_' prefix and a 'Behaviour' suffix are ignored",
+             "m.yaml:6:12: note: 'GoToTarget' is declared here",
+             "m.yaml:9:18: error: key 'name' appears twice in a behaviour",
+             "m.yaml:9:6: note: first given here",
+         });
   EXPECT_EQ(l.catalog.representations().size(), 1u);
   EXPECT_EQ(l.catalog.behaviours().size(), 1u);
 }
@@ -525,9 +524,10 @@ TEST(CatalogFileError, ClashesWithTheCatalogAlreadyThere) {
   Catalog base;
   base.addBehaviour(behaviour("GoToTarget"));
   base.addRepresentation(representation("Pose"));
-  Loaded l("behaviours: [{name: B_GoToTargetBehaviour}, {name: GoToTarget}]\n"
-           "representations: [{name: R_Pose}]\n",
-           Loaded::kManifest, base);
+  Loaded l(
+      "behaviours: [{name: B_GoToTargetBehaviour}, {name: GoToTarget}]\n"
+      "representations: [{name: R_Pose}]\n",
+      Loaded::kManifest, base);
   EXPECT_FALSE(l.ok);
   EXPECT_EQ(l.diags.errorCount(), 2u) << l.text();
   EXPECT_NE(l.text().find("m.yaml:1:21: error: behaviour 'B_GoToTargetBehaviour' cannot be told "
@@ -553,14 +553,15 @@ behaviours:
   EXPECT_FALSE(l.ok);
   const std::string t = l.text();
   EXPECT_EQ(l.diags.errorCount(), 6u) << t;
-  expectAll(l, {
-           "m.yaml:2:24: error: unknown role 'sensr'; did you mean 'sensor'?",
-           "m.yaml:2:56: error: unknown type 'float' (one of 'bool', 'int', 'double', 'string')",
-           "m.yaml:5:18: error: unknown termination 'continous'; did you mean 'continuous'?",
-           "m.yaml:6:17: error: unknown start_mode 'later' (one of 'immediate', 'on_trigger')",
-           "m.yaml:8:32: error: unknown kind 'numbr'; did you mean 'number'?",
-           "m.yaml:8:39: error: unknown kind '3' (kinds: 'representation', 'number', 'symbol')",
-            });
+  expectAll(
+      l, {
+             "m.yaml:2:24: error: unknown role 'sensr'; did you mean 'sensor'?",
+             "m.yaml:2:56: error: unknown type 'float' (one of 'bool', 'int', 'double', 'string')",
+             "m.yaml:5:18: error: unknown termination 'continous'; did you mean 'continuous'?",
+             "m.yaml:6:17: error: unknown start_mode 'later' (one of 'immediate', 'on_trigger')",
+             "m.yaml:8:32: error: unknown kind 'numbr'; did you mean 'number'?",
+             "m.yaml:8:39: error: unknown kind '3' (kinds: 'representation', 'number', 'symbol')",
+         });
 }
 
 TEST(CatalogFileError, ParameterSlotThatIsNotAnInput) {
@@ -603,19 +604,20 @@ TEST(CatalogFileError, ManifestValidation) {
 )");
   EXPECT_FALSE(l.ok);
   const std::string t = l.text();
-  expectAll(l, {
-           "m.yaml:5:27: error: behaviour 'Collide': output slot 'locomotor' cannot be a trigger",
-           "m.yaml:3:5: error: behaviour 'Collide': a reactive, terminating behaviour must start "
-           "on a trigger",
-           "m.yaml:7:13: error: behaviour 'Tick': the period must be positive",
-           "m.yaml:8:24: error: behaviour 'Tick': the duration estimate is negative",
-           "m.yaml:10:25: error: behaviour 'Twice': input slot 'a' is declared twice",
-           "m.yaml:11:63: error: behaviour 'Twice': parameter 'p' is declared twice",
-           "m.yaml:11:79: error: behaviour 'Twice': input slot 'a' is bound by two parameters",
-           "m.yaml:11:33: error: behaviour 'Twice': parameter 'p' has a default number but does "
-           "not accept numbers",
-           "m.yaml:12:17: error: behaviour 'Now': an instant behaviour must be terminating",
-            });
+  expectAll(
+      l, {
+             "m.yaml:5:27: error: behaviour 'Collide': output slot 'locomotor' cannot be a trigger",
+             "m.yaml:3:5: error: behaviour 'Collide': a reactive, terminating behaviour must start "
+             "on a trigger",
+             "m.yaml:7:13: error: behaviour 'Tick': the period must be positive",
+             "m.yaml:8:24: error: behaviour 'Tick': the duration estimate is negative",
+             "m.yaml:10:25: error: behaviour 'Twice': input slot 'a' is declared twice",
+             "m.yaml:11:63: error: behaviour 'Twice': parameter 'p' is declared twice",
+             "m.yaml:11:79: error: behaviour 'Twice': input slot 'a' is bound by two parameters",
+             "m.yaml:11:33: error: behaviour 'Twice': parameter 'p' has a default number but does "
+             "not accept numbers",
+             "m.yaml:12:17: error: behaviour 'Now': an instant behaviour must be terminating",
+         });
   EXPECT_EQ(l.diags.errorCount(), 9u) << t;
   EXPECT_TRUE(l.catalog.behaviours().empty());
 }
@@ -636,12 +638,12 @@ behaviours:
   const std::string t = l.text();
   EXPECT_EQ(l.diags.errorCount(), 4u) << t;
   expectAll(l, {
-           "m.yaml:4:39: error: a field's unit is the SI unit its value is stored in: 'cm' "
-           "measures length, write 'm'",
-           "m.yaml:5:39: error: unknown unit 'metre' (units: 'm', 'cm',",
-           "m.yaml:6:40: error: a bool field cannot have a unit",
-           "m.yaml:10:34: error: unknown unit 'degs'; did you mean 'deg'?",
-            });
+                   "m.yaml:4:39: error: a field's unit is the SI unit its value is stored in: 'cm' "
+                   "measures length, write 'm'",
+                   "m.yaml:5:39: error: unknown unit 'metre' (units: 'm', 'cm',",
+                   "m.yaml:6:40: error: a bool field cannot have a unit",
+                   "m.yaml:10:34: error: unknown unit 'degs'; did you mean 'deg'?",
+               });
 }
 
 TEST(CatalogFileError, References) {
@@ -661,21 +663,22 @@ behaviours:
   EXPECT_FALSE(l.ok);
   const std::string t = l.text();
   EXPECT_EQ(l.diags.errorCount(), 4u) << t;
-  expectAll(l, {
-           "m.yaml:8:53: error: the default of input 'proximity' of 'Wander' is "
-           "'ProximitySenser', which is not a representation of the catalog; did you mean "
-           "'ProximitySensor'?",
-           "m.yaml:9:45: error: the default of 'speed' of 'Wander' is 'Locomotor', a "
-           "'Locomotor', but the slot needs a 'Speed'",
-           "m.yaml:4:12: note: 'Locomotor' is declared here",
-           "m.yaml:11:14: error: parameter 'distance' of 'Wander' accepts numbers, which are "
-           "representations of type 'number', but its slot 'distance' needs a 'Proximity'",
-           // Another package may provide it: a warning only.
-           "m.yaml:12:20: warning: 'Wander' is incompatible with 'Colide', which is not a "
-           "behaviour of the catalog",
-           "m.yaml:1:20: error: the default behaviour 'Wandr' is not a behaviour of the catalog; "
-           "did you mean 'Wander'?",
-            });
+  expectAll(
+      l, {
+             "m.yaml:8:53: error: the default of input 'proximity' of 'Wander' is "
+             "'ProximitySenser', which is not a representation of the catalog; did you mean "
+             "'ProximitySensor'?",
+             "m.yaml:9:45: error: the default of 'speed' of 'Wander' is 'Locomotor', a "
+             "'Locomotor', but the slot needs a 'Speed'",
+             "m.yaml:4:12: note: 'Locomotor' is declared here",
+             "m.yaml:11:14: error: parameter 'distance' of 'Wander' accepts numbers, which are "
+             "representations of type 'number', but its slot 'distance' needs a 'Proximity'",
+             // Another package may provide it: a warning only.
+             "m.yaml:12:20: warning: 'Wander' is incompatible with 'Colide', which is not a "
+             "behaviour of the catalog",
+             "m.yaml:1:20: error: the default behaviour 'Wandr' is not a behaviour of the catalog; "
+             "did you mean 'Wander'?",
+         });
 }
 
 TEST(CatalogFileError, UnknownIncompatibleIsOnlyAWarning) {
@@ -707,11 +710,11 @@ behaviours:
   const std::string t = l.text();
   EXPECT_EQ(l.diags.errorCount(), 4u) << t;
   expectAll(l, {
-           "m.yaml:2:12: error: 'current target' is not a name a mission can write",
-           "m.yaml:3:12: error: 'start' is a keyword of the mission language",
-           "m.yaml:5:12: error: '3D' is not a name a mission can write",
-           "m.yaml:6:12: error: 'name' must not be empty",
-            });
+                   "m.yaml:2:12: error: 'current target' is not a name a mission can write",
+                   "m.yaml:3:12: error: 'start' is a keyword of the mission language",
+                   "m.yaml:5:12: error: '3D' is not a name a mission can write",
+                   "m.yaml:6:12: error: 'name' must not be empty",
+               });
   // A quoted scalar is underlined with its quotes.
   EXPECT_NE(t.find("          ^~~~~~~~~~~~~~~~\n"), std::string::npos) << t;
 }
@@ -720,7 +723,10 @@ TEST(CatalogFileError, FileShape) {
   Loaded list("- {name: Wander}\n");
   EXPECT_ONE_ERROR(list, "m.yaml:1:1", "a manifest file must be a map of keys");
   Loaded two("behaviours: []\n---\nbehaviours: []\n");
-  EXPECT_ONE_ERROR(two, "m.yaml:3:1", "a manifest file holds one YAML document");
+  EXPECT_ONE_ERROR(two, "m.yaml:2:1", "a manifest file holds one YAML document");
+  // yaml-cpp 0.7 alone would hang on this one.
+  Loaded comma("  ,\n");
+  EXPECT_ONE_ERROR(comma, "m.yaml:1:3", "invalid YAML: unexpected ','");
   std::string line = "#" + std::string(1022, ' ') + "\n";
   std::string huge;
   while (huge.size() <= (16u << 20)) huge += line;
@@ -777,8 +783,8 @@ TEST(CatalogFileError, NeverThrows) {
 
 Catalog withRepresentations() {
   Catalog c;
-  c.addRepresentation(representation(
-      "ProximitySensor", {{"min_range", "double", "m", ""}, {"ok", "bool", "", ""}}));
+  c.addRepresentation(representation("ProximitySensor",
+                                     {{"min_range", "double", "m", ""}, {"ok", "bool", "", ""}}));
   c.addRepresentation(representation("TargetList", {{"red", "string", "", ""}}));
   return c;
 }
@@ -826,33 +832,36 @@ TEST(CatalogSymbols, Errors) {
            Loaded::kSymbols, withRepresentations());
   EXPECT_FALSE(l.ok);
   const std::string t = l.text();
-  expectAll(l, {
-           "s.yaml:2:31: error: unknown representation 'TargetLst'; did you mean 'TargetList'?",
-           "s.yaml:3:55: error: representation 'ProximitySensor' has no field 'min_rang'; did "
-           "you mean 'min_range'?",
-           "s.yaml:4:72: error: unit 's' measures time, but field 'ProximitySensor.min_range' is "
-           "in m (a length)",
-           "s.yaml:5:65: error: unit 'm' measures length, but field 'ProximitySensor.ok' has no "
-           "unit",
-           "s.yaml:6:43: error: a symbol that stands for a whole representation has no unit",
-           "s.yaml:7:26: error: a symbol is a number or names a representation, not both",
-           "s.yaml:8:23: error: 'number' must be a number, found 'one'",
-           "s.yaml:9:32: error: unknown unit 'furlong'",
-           "s.yaml:10:5: error: a symbol needs a 'representation' (with an optional 'field') or a "
-           "'number'",
-           "s.yaml:11:12: error: symbol 'A' is declared twice",
-           "s.yaml:2:12: note: first declared here",
-           "s.yaml:12:15: error: a field symbol needs a 'representation'",
-            });
+  expectAll(
+      l,
+      {
+          "s.yaml:2:31: error: unknown representation 'TargetLst'; did you mean 'TargetList'?",
+          "s.yaml:3:55: error: representation 'ProximitySensor' has no field 'min_rang'; did "
+          "you mean 'min_range'?",
+          "s.yaml:4:72: error: unit 's' measures time, but field 'ProximitySensor.min_range' is "
+          "in m (a length)",
+          "s.yaml:5:65: error: unit 'm' measures length, but field 'ProximitySensor.ok' has no "
+          "unit",
+          "s.yaml:6:43: error: a symbol that stands for a whole representation has no unit",
+          "s.yaml:7:26: error: a symbol is a number or names a representation, not both",
+          "s.yaml:8:23: error: 'number' must be a number, found 'one'",
+          "s.yaml:9:32: error: unknown unit 'furlong'",
+          "s.yaml:10:5: error: a symbol needs a 'representation' (with an optional 'field') or a "
+          "'number'",
+          "s.yaml:11:12: error: symbol 'A' is declared twice",
+          "s.yaml:2:12: note: first declared here",
+          "s.yaml:12:15: error: a field symbol needs a 'representation'",
+      });
   EXPECT_EQ(l.diags.errorCount(), 11u) << t;
   EXPECT_TRUE(l.catalog.symbols().empty());
 }
 
 // Read before any manifest, references cannot be checked and are kept as written.
 TEST(CatalogSymbols, WithoutRepresentationsReferencesAreNotChecked) {
-  Loaded l("symbols:\n  - {name: RED, representation: TargetLst, field: red}\n"
-           "  - {name: X, representation: T, field: f, unit: cm}\n",
-           Loaded::kSymbols);
+  Loaded l(
+      "symbols:\n  - {name: RED, representation: TargetLst, field: red}\n"
+      "  - {name: X, representation: T, field: f, unit: cm}\n",
+      Loaded::kSymbols);
   ASSERT_TRUE(l.ok) << l.text();
   EXPECT_EQ(l.catalog.findSymbol("RED")->representation, "TargetLst");
   EXPECT_EQ(l.catalog.findSymbol("RED")->unit, "");

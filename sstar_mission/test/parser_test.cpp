@@ -232,6 +232,13 @@ TEST(Parser, StructureErrors) {
   std::string r = Parsed("start while W { a(); } ensure (x || b()) end").diags.rendered();
   EXPECT_NE(r.find("must be joined to the clause with '&&'"), std::string::npos) << r;
   EXPECT_FALSE(Parsed("start end").diags.hasErrors());
+  // `!flag` negates a field; `!B()` prohibits a behaviour.
+  Parsed neg("start while W { a(); } ensure (!flag && !B()) end");
+  ASSERT_FALSE(neg.diags.hasErrors()) << neg.diags.rendered();
+  const auto& c = neg.mission.body.items[0]->while_block->ensure;
+  EXPECT_EQ(c.behaviours.size(), 1u);
+  ASSERT_TRUE(c.predicate);
+  EXPECT_EQ(c.predicate->kind, ast::Predicate::Kind::Not);
 }
 
 TEST(Parser, NestingDepthIsBounded) {
@@ -244,7 +251,8 @@ TEST(Parser, NestingDepthIsBounded) {
   limits.max_depth = 100;
   Parsed p(deep, "deep.sstar", limits);
   ASSERT_TRUE(p.diags.hasErrors());
-  EXPECT_NE(p.diags.rendered().find("nesting is deeper than 100 levels"), std::string::npos);
+  EXPECT_NE(p.diags.rendered().find("more than 100 levels deep"), std::string::npos);
+  EXPECT_EQ(p.diags.errorCount(), 1u) << p.diags.rendered();
   // Deep predicates and blocks too, with the default limit, without a crash.
   std::string pred = "start while W { a(); } ensure (";
   for (int k = 0; k < 20000; ++k) pred += "(";

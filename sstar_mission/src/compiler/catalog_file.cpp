@@ -6,13 +6,14 @@
 // cannot go on after one), and every other problem is collected, so one run
 // shows them all. Entries with problems of their own are left out of the
 // catalog; the rest is added.
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
-#include <set>
+#include <sstream>
 #include <string_view>
 
 #include "sstar_mission/catalog.h"
@@ -370,6 +371,30 @@ class MapView {
   std::map<std::string, Entry> entries_;
 };
 
+/// Counts documents and where they start, for loadDocument.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<int> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark.pos); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+Span markSpan(const YAML::Mark& mark, const std::string& text) {
+  if (mark.is_null() || mark.pos < 0) return Span::at(0);
+  return Span::at(
+      static_cast<uint32_t>(std::min<size_t>(static_cast<size_t>(mark.pos), text.size())));
+}
+
 /// Parses the file's one YAML document. A syntax error (after which yaml-cpp
 /// cannot go on) or a second document is reported; null = nothing to read.
 std::optional<YAML::Node> loadDocument(Reader& r, const char* what) {
@@ -380,24 +405,36 @@ std::optional<YAML::Node> loadDocument(Reader& r, const char* what) {
                                      std::to_string(kMaxFileBytes) + ")");
     return std::nullopt;
   }
-  std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    uint32_t pos = 0;
-    if (!e.mark.is_null() && e.mark.pos >= 0) {
-      pos = static_cast<uint32_t>(std::min<size_t>(static_cast<size_t>(e.mark.pos), text.size()));
+    // First the documents alone, by events. YAML::LoadAll is not used: on a
+    // stray ',' at the top level yaml-cpp 0.7 yields empty documents at the
+    // same spot forever, so LoadAll never returns. Here a document that
+    // starts where the one before it did is that stray character.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentStarts docs;
+    for (int i = 0; i < 2 && parser.HandleNextDocument(docs); ++i) {
     }
-    r.diags().error(Span::at(pos), "invalid YAML: " + e.msg);
+    const std::vector<int>& starts = docs.starts;
+    if (starts.size() >= 2 && starts[1] <= starts[0]) {
+      const size_t pos = std::min(static_cast<size_t>(std::max(starts[1], 0)), text.size());
+      r.diags().error(
+          Span::at(static_cast<uint32_t>(pos)),
+          "invalid YAML: unexpected " + (pos < text.size() ? "'" + std::string(1, text[pos]) + "'"
+                                                           : std::string("end of file")));
+      return std::nullopt;
+    }
+    if (starts.size() >= 2) {
+      r.diags().error(Span::at(static_cast<uint32_t>(std::max(starts[1], 0))),
+                      std::string("a ") + what + " holds one YAML document; this is a second one");
+      return std::nullopt;
+    }
+    // Then the one document as nodes (Load reads only the first).
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    r.diags().error(markSpan(e.mark, text), "invalid YAML: " + e.msg);
     return std::nullopt;
   }
-  if (docs.size() > 1) {
-    r.diags().error(r.span(docs[1], Span::at(0)),
-                    std::string("a ") + what + " holds one YAML document; this is a second one");
-    return std::nullopt;
-  }
-  if (docs.empty()) return YAML::Node();
-  return docs[0];
 }
 
 // ---------------------------------------------------------------------------
@@ -430,11 +467,10 @@ std::optional<FieldInfo> readField(Reader& r, const YAML::Node& node, Span at) {
   if (!m.isMap()) return std::nullopt;
   FieldInfo f;
   if (auto s = m.name("name", true)) f.name = *s;
-  if (m.require("type")) {
-    if (auto t = m.choice<std::string>(
-            "type", {{"bool", "bool"}, {"int", "int"}, {"double", "double"}, {"string", "string"}}))
-      f.type = *t;
-  }
+  // Left out, the type is undeclared (""): the compiler then checks less.
+  if (auto t = m.choice<std::string>(
+          "type", {{"bool", "bool"}, {"int", "int"}, {"double", "double"}, {"string", "string"}}))
+    f.type = *t;
   if (auto u = m.string("unit")) {
     const UnitInfo* unit = findUnit(*u);
     if (!unit) {
@@ -448,7 +484,7 @@ std::optional<FieldInfo> readField(Reader& r, const YAML::Node& node, Span at) {
       m.fail(m.valueSpan("unit"), "a field's unit is the SI unit its value is stored in: '" + *u +
                                       "' measures " + unit->dimension + ", write '" +
                                       siUnitOf(unit->dimension) + "'");
-    } else if (!u->empty() && !f.type.empty() && f.type != "int" && f.type != "double") {
+    } else if (!u->empty() && (f.type == "bool" || f.type == "string")) {
       m.fail(m.valueSpan("unit"), "a " + f.type + " field cannot have a unit");
     } else {
       f.unit = *u;

@@ -82,9 +82,8 @@ class Elaborator {
       if (d.phase) define(nullptr, d.phase.get(), nullptr);
       if (d.while_block) define(nullptr, nullptr, d.while_block.get());
     }
-    std::vector<const Element*> stage = executionStage(m);
     uint64_t total = 2;  // the mission's Start and End
-    for (const Element* e : stage) total = addSat(total, check(*e, true));
+    std::vector<const Element*> stage = executionStage(m, total);
     if (m.complete && stage.empty()) {
       diags_.warning(m.start_kw, "the mission runs nothing: every phase and while in it is only "
                                  "a definition");
@@ -106,7 +105,12 @@ class Elaborator {
     g_ = &g;
     g.start = newNode(ir::NodeKind::Start, "", m.start_kw, ir::kNoNode);
     g.end = newNode(ir::NodeKind::End, "", m.end_kw, ir::kNoNode);
-    lowerSequence(stage, ir::kNoNode, g.start, g.end);
+    if (!lowerSequence(stage, ir::kNoNode, g.start, g.end) && !stage.empty() &&
+        warned_stuck_.empty()) {
+      diags_.warning(stage.back()->span, "the mission never ends by itself: this last step "
+                                         "does not end (a continuous behaviour that nothing "
+                                         "stops)");
+    }
     g.assignIds();
     checkProhibitions();
     g_ = nullptr;
@@ -148,11 +152,22 @@ class Elaborator {
     }
   }
 
-  /// The thesis rules (3.1.3, 3.1.4) for a body without a declaration stage:
-  /// its leading phases are definitions; if what follows is only whiles (and
-  /// phases), all but the last while are definitions too.
-  std::vector<const Element*> executionStage(const ast::Mission& m) {
+  /// The execution stage, checked in text order (so that a definition is
+  /// visible only after it). Without a declaration stage, the thesis's rules
+  /// apply (3.1.3, 3.1.4): the body's leading phases are definitions, and if
+  /// only whiles (and phases) follow, all whiles but the last are definitions
+  /// too. With a declaration stage, the body is the execution stage as written.
+  std::vector<const Element*> executionStage(const ast::Mission& m, uint64_t& total) {
     const auto& items = m.body.items;
+    std::vector<const Element*> stage;
+    auto run = [&](const Element* e) {
+      stage.push_back(e);
+      total = addSat(total, check(*e, true));
+    };
+    if (!m.declarations.empty()) {
+      for (const auto& e : items) run(e.get());
+      return stage;
+    }
     size_t first = 0;
     while (first < items.size() && items[first]->kind == Element::Kind::Phase) {
       define(nullptr, items[first]->phase.get(), nullptr);
@@ -167,12 +182,11 @@ class Elaborator {
         only_definitions = false;
       }
     }
-    std::vector<const Element*> stage;
     if (only_definitions && last_while != nullptr) {
       for (size_t k = first; k < items.size(); ++k) {
         const Element* e = items[k].get();
         if (e == last_while) {
-          stage.push_back(e);
+          run(e);
         } else if (e->kind == Element::Kind::Phase) {
           define(nullptr, e->phase.get(), nullptr);
         } else {
@@ -181,7 +195,7 @@ class Elaborator {
       }
       return stage;
     }
-    for (size_t k = first; k < items.size(); ++k) stage.push_back(items[k].get());
+    for (size_t k = first; k < items.size(); ++k) run(items[k].get());
     return stage;
   }
 
@@ -475,6 +489,11 @@ class Elaborator {
     }
     const RepresentationInfo* rep = catalog_.findRepresentation(name);
     if (!rep) {
+      if (catalog_.findSymbol(name)) {
+        diags_.error(arg.field_span, "'" + name + "' is a symbol, not a representation: it has "
+                                     "no fields");
+        return false;
+      }
       unknownName(arg.name.span, name, "representation or symbol");
       return false;
     }
@@ -556,6 +575,11 @@ class Elaborator {
       }
       const ResolvedCall& rc = resolveCall(b.call);
       if (!rc.manifest) continue;
+      if (rc.manifest->termination == sstar::Termination::Terminating) {
+        diags_.warning(b.call.span, "'" + rc.manifest->name +
+                                        "' ends by itself, but an ensure behaviour must run for "
+                                        "the whole block: its end is a temporal violation");
+      }
       if (auto it = prohibited.find(rc.manifest->name); it != prohibited.end()) {
         bothRequiredAndProhibited(w, b, *it->second);
       }
@@ -628,6 +652,11 @@ class Elaborator {
     } else {
       rep = catalog_.findRepresentation(name);
       if (!rep) {
+        if (catalog_.findSymbol(name)) {
+          diags_.error(a.field_span, "'" + name + "' is a symbol, not a representation: it has "
+                                     "no fields");
+          return std::nullopt;
+        }
         unknownName(a.name.span, name, "representation or symbol");
         return std::nullopt;
       }

@@ -171,6 +171,16 @@ struct Lexer {
         return;
       }
     }
+    if (word.size() <= 6) {
+      std::string lower(word);
+      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      for (const auto& k : kKeywords) {
+        if (lower == k.text) {
+          diags.warning(Span{begin, pos}, "'" + std::string(word) + "' is a name, not the keyword '" +
+                                              k.text + "': keywords are lower case");
+        }
+      }
+    }
     if (word.size() > limits.max_name_length) {
       diags.error(Span{begin, pos}, "name is " + std::to_string(word.size()) +
                                         " characters long; at most " +

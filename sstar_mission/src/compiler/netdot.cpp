@@ -203,8 +203,8 @@ class NetDotWriter {
            "// bold: trigger; dashed red: inhibition; dotted coloured, labelled:\n"
            "// temporal rules (blue activate, orange stop, purple violation).\n";
     os_ << "digraph sstar_network {\n";
-    std::string title = "behaviour network: " + std::to_string(instances.size()) +
-                        " instances, " + std::to_string(plan_.rules.size()) + " rules";
+    std::string title = "behaviour network: " + std::to_string(instances.size()) + " instances, " +
+                        std::to_string(plan_.rules.size()) + " rules";
     if (plan_.removed_pseudo > 0) {
       title += ", " + std::to_string(plan_.removed_pseudo) + " pseudo-behaviours removed";
     }
@@ -372,8 +372,8 @@ class NetDotWriter {
         if (p < inst.arguments.size() && inst.arguments[p]) {
           const PlanBinding& b = *inst.arguments[p];
           if (b.number) {
-            link(k, numberRep(inst.id, param.name, *b.number, param.unit, false), write, s.name,
-                 "", s.trigger);
+            link(k, numberRep(inst.id, param.name, *b.number, param.unit, false), write, s.name, "",
+                 s.trigger);
             return;
           }
           if (!b.representation.empty()) {
@@ -442,9 +442,9 @@ class NetDotWriter {
             << q(i.id + "\n" + i.behaviour);
         break;
     }
-    if (!known && (i.role == PlanInstance::Role::Mission ||
-                   i.role == PlanInstance::Role::Supporting ||
-                   i.role == PlanInstance::Role::Default)) {
+    if (!known &&
+        (i.role == PlanInstance::Role::Mission || i.role == PlanInstance::Role::Supporting ||
+         i.role == PlanInstance::Role::Default)) {
       os_ << ", color=red";
       tooltip += "; not in the catalog";
     }
@@ -463,8 +463,8 @@ class NetDotWriter {
     const std::string slots = joined(d.slots);
     os_ << "  ";
     if (d.write) {
-      os_ << "i" << d.instance << " -> r" << d.rep << " [tooltip="
-          << q(id + " writes " + rep + (slots.empty() ? "" : " (" + slots + ")"));
+      os_ << "i" << d.instance << " -> r" << d.rep
+          << " [tooltip=" << q(id + " writes " + rep + (slots.empty() ? "" : " (" + slots + ")"));
     } else {
       os_ << "r" << d.rep << " -> i" << d.instance << " [";
       if (d.trigger) os_ << "style=bold, penwidth=2.5, ";
@@ -543,22 +543,21 @@ class NetDotWriter {
       if (r.guard == sstar::RuleGuard::NotStarted) label += " if not started";
     }
     std::string tooltip = r.description.empty() ? label : r.description;
-    if (!r.unless_activated.empty())
-      tooltip += "; unless activated: " + joined(r.unless_activated);
+    if (!r.unless_activated.empty()) tooltip += "; unless activated: " + joined(r.unless_activated);
     const char* colour = actionColour(r.action);
-    const std::string style = std::string("style=dotted, penwidth=1.5, color=") + colour +
-                              ", fontcolor=" + colour;
+    const std::string style =
+        std::string("style=dotted, penwidth=1.5, color=") + colour + ", fontcolor=" + colour;
     if (sources.size() == 1 && targets.size() == 1) {
-      os_ << "  s" << sources[0] << " -> i" << targets[0] << " [" << style
-          << ", label=" << q(label) << ", tooltip=" << q(tooltip) << "];\n";
+      os_ << "  s" << sources[0] << " -> i" << targets[0] << " [" << style << ", label=" << q(label)
+          << ", tooltip=" << q(tooltip) << "];\n";
       return;
     }
     // A join or a fan-out: through one point that carries the label.
     os_ << "  j" << k << " [shape=point, width=0.08, color=" << colour << ", xlabel=" << q(label)
         << ", fontsize=8, fontcolor=" << colour << ", tooltip=" << q(tooltip) << "];\n";
     for (size_t s : sources) {
-      os_ << "  s" << s << " -> j" << k << " [" << style << ", arrowhead=none, tooltip="
-          << q(tooltip) << "];\n";
+      os_ << "  s" << s << " -> j" << k << " [" << style
+          << ", arrowhead=none, tooltip=" << q(tooltip) << "];\n";
     }
     for (size_t t : targets) {
       os_ << "  j" << k << " -> i" << t << " [" << style << ", tooltip=" << q(tooltip) << "];\n";

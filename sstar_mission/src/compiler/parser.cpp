@@ -134,7 +134,7 @@ class Parser {
     if (at(TokenKind::KwStart)) {
       m.start_kw = advance().span;
     } else {
-      Diagnostic& d = diags_.error(peek().span, "expected 'start', found " + found());
+      Diagnostic& d = error(peek().span, "expected 'start', found " + found());
       Diagnostics::note(d, peek().span,
                         "a mission is optional phase and while definitions, then 'start ... end'");
       // Resume at a later 'start' if there is one; otherwise read on as the body.
@@ -153,12 +153,12 @@ class Parser {
       m.end_kw = advance().span;
       m.complete = true;
     } else {
-      Diagnostic& d = diags_.error(peek().span, "expected 'end' to finish the mission, found " +
+      Diagnostic& d = error(peek().span, "expected 'end' to finish the mission, found " +
                                                     found());
       Diagnostics::note(d, m.start_kw, "the mission's 'start' is here");
     }
     if (!at(TokenKind::EndOfFile)) {
-      diags_.error(peek().span, "unexpected " + found() +
+      error(peek().span, "unexpected " + found() +
                                     " after 'end': a mission file has one 'start ... end', "
                                     "with definitions before it");
     }
@@ -217,13 +217,24 @@ class Parser {
     return "'" + out + "'";
   }
 
+  /// A syntax error; once parsing has stopped at the nesting bound, the
+  /// unwinding produces no further (meaningless) errors.
+  Diagnostic& error(Span span, std::string message) {
+    if (aborted_) {
+      discarded_ = Diagnostic{};
+      return discarded_;
+    }
+    return diags_.error(span, std::move(message));
+  }
+
   // --- nesting bound ----------------------------------------------------------
   struct Depth {
     explicit Depth(Parser& p) : p_(p) {
       if (++p_.depth_ > p_.limits_.max_depth && !p_.aborted_) {
         p_.diags_.error(p_.peek().span,
-                        "nesting is deeper than " + std::to_string(p_.limits_.max_depth) +
-                            " levels; the compiler stops reading the mission here");
+                        "the mission nests lists, connectors, blocks and parentheses more than " +
+                            std::to_string(p_.limits_.max_depth) +
+                            " levels deep; the compiler stops reading it here");
         p_.aborted_ = true;
       }
     }
@@ -272,19 +283,19 @@ class Parser {
       if (at(stop) || at(TokenKind::EndOfFile)) break;
       if (at(TokenKind::KwEnd) || at(TokenKind::RBrace)) {
         if (stop == TokenKind::RBrace) break;  // the caller reports the missing '}'
-        diags_.error(peek().span, "unexpected '}' with no '{' open");
+        error(peek().span, "unexpected '}' with no '{' open");
         advance();
         continue;
       }
       if (!startsElement(peek().kind)) {
-        diags_.error(peek().span,
+        error(peek().span,
                      "expected a behaviour, a phase or a while, found " + found());
         skipStatement();
         need_separator = false;
         continue;
       }
       if (need_separator && previous != nullptr) {
-        Diagnostic& d = diags_.error(
+        Diagnostic& d = error(
             afterPrevious(), "expected ';' or a temporal connector after " +
                                  quote(previous->span) + ", found " + found());
         Diagnostics::note(d, previous->span,
@@ -329,7 +340,7 @@ class Parser {
           }
           return Connector::StartsAfter;
         }
-        diags_.error(peek().span, "expected 'with' or 'after' after 'starts', found " + found());
+        error(peek().span, "expected 'with' or 'after' after 'starts', found " + found());
         return Connector::StartsWith;
       case TokenKind::KwEnds:
         advance();
@@ -341,11 +352,11 @@ class Parser {
           where = where.to(advance().span);
           return Connector::EndsDuring;
         }
-        diags_.error(peek().span, "expected 'with' or 'during' after 'ends', found " + found());
+        error(peek().span, "expected 'with' or 'during' after 'ends', found " + found());
         return Connector::EndsWith;
       case TokenKind::KwWith:
       case TokenKind::KwAfter:
-        diags_.error(t.span, std::string("'") + t.text +
+        error(t.span, std::string("'") + t.text +
                                  "' is part of a connector: 'starts with', 'starts after', "
                                  "'ends with'");
         advance();
@@ -367,7 +378,7 @@ class Parser {
       auto c = connector(where, delay);
       if (!c) break;
       if (!startsElement(peek().kind)) {
-        diags_.error(peek().span, std::string("expected a behaviour, a phase or a while after '") +
+        error(peek().span, std::string("expected a behaviour, a phase or a while after '") +
                                       connectorText(*c) + "', found " + found());
         return lhs;
       }
@@ -431,7 +442,7 @@ class Parser {
           e->span = e->use.span;
           return e;
         }
-        Diagnostic& d = diags_.error(afterPrevious(), "expected '(' after '" + name.text() +
+        Diagnostic& d = error(afterPrevious(), "expected '(' after '" + name.text() +
                                                           "', found " + found());
         Diagnostics::note(d, name.span,
                           "a behaviour call needs an argument list, even an empty one: '" +
@@ -462,7 +473,7 @@ class Parser {
         return e;
       }
       default:
-        diags_.error(peek().span, "expected a behaviour, a phase or a while, found " + found());
+        error(peek().span, "expected a behaviour, a phase or a while, found " + found());
         return nullptr;
     }
   }
@@ -491,7 +502,7 @@ class Parser {
         a = nameArg();
       } else {
         Diagnostic& d =
-            diags_.error(peek().span, "expected an argument (a representation, a number or a "
+            error(peek().span, "expected an argument (a representation, a number or a "
                                       "symbol), ',' or ')', found " +
                                           found());
         Diagnostics::note(d, open, "the arguments of '" + c.name.text() + "' start here");
@@ -505,7 +516,7 @@ class Parser {
         c.span = c.span.to(c.close);
         return c;
       }
-      Diagnostic& d = diags_.error(peek().span, "expected ',' or ')' after argument " +
+      Diagnostic& d = error(peek().span, "expected ',' or ')' after argument " +
                                                     std::to_string(c.args.size()) + " of '" +
                                                     c.name.text() + "', found " + found());
       Diagnostics::note(d, open, "to match this '('");
@@ -542,7 +553,7 @@ class Parser {
         a.field_span = f.span;
         a.span = a.span.to(f.span);
       } else {
-        diags_.error(peek().span, "expected a field name after '.', found " + found());
+        error(peek().span, "expected a field name after '.', found " + found());
         a.span = a.span.to(dot);
       }
     }
@@ -559,16 +570,18 @@ class Parser {
     e->span = open_tok.span;
     const char* shape = kind == Element::Kind::StartList ? "start-aligned list '[ ... )'"
                                                          : "end-aligned list '( ... ]'";
+    const char* article = kind == Element::Kind::StartList ? "a " : "an ";
     const char* closer = close == TokenKind::RParen ? "')'" : "']'";
     TokenKind wrong = close == TokenKind::RParen ? TokenKind::RBracket : TokenKind::RParen;
     for (;;) {
+      if (aborted_) return e;
       if (at(close) || at(wrong)) {
-        if (e->items.empty()) diags_.error(peek().span, std::string("a ") + shape +
-                                                            " needs at least one member");
+        if (e->items.empty()) error(peek().span, std::string(article) + shape +
+                                                     " needs at least one member");
         break;
       }
       if (!startsElement(peek().kind)) {
-        Diagnostic& d = diags_.error(peek().span, std::string("expected a member of the ") +
+        Diagnostic& d = error(peek().span, std::string("expected a member of the ") +
                                                       shape + ", found " + found());
         Diagnostics::note(d, e->open, "the list starts here");
         break;
@@ -578,7 +591,7 @@ class Parser {
       e->items.push_back(std::move(item));
       if (accept(TokenKind::Comma)) continue;
       if (at(close) || at(wrong)) break;
-      Diagnostic& d = diags_.error(afterPrevious(), std::string("expected ',' or ") + closer +
+      Diagnostic& d = error(afterPrevious(), std::string("expected ',' or ") + closer +
                                                         " in the " + shape + ", found " + found());
       Diagnostics::note(d, e->open, std::string("to match this '") +
                                         (kind == Element::Kind::StartList ? "[" : "(") + "'");
@@ -588,8 +601,8 @@ class Parser {
     if (at(close)) {
       e->close = advance().span;
     } else if (at(wrong)) {
-      Diagnostic& d = diags_.error(peek().span, std::string("a ") + shape + " ends with " +
-                                                    closer + ", found " + found());
+      Diagnostic& d = error(peek().span, std::string(article) + shape + " ends with " + closer +
+                                             ", found " + found());
       Diagnostics::note(d, e->open, "the list starts here");
       e->close = advance().span;
     } else {
@@ -612,7 +625,7 @@ class Parser {
   /// `{ sequence }` into `body`; returns false if the '{' is missing.
   bool block(const char* what, const Name& name, Sequence& body, Span& open, Span& close) {
     if (!at(TokenKind::LBrace)) {
-      diags_.error(peek().span, std::string("expected '{' to begin the body of ") + what + " '" +
+      error(peek().span, std::string("expected '{' to begin the body of ") + what + " '" +
                                     name.text() + "', found " + found());
       return false;
     }
@@ -622,7 +635,7 @@ class Parser {
     if (at(TokenKind::RBrace)) {
       close = advance().span;
     } else {
-      Diagnostic& d = diags_.error(peek().span, std::string("expected '}' to end the body of ") +
+      Diagnostic& d = error(peek().span, std::string("expected '}' to end the body of ") +
                                                     what + " '" + name.text() + "', found " +
                                                     found());
       LineCol lc = diags_.source().lineCol(open.begin);
@@ -634,7 +647,7 @@ class Parser {
 
   bool definitionName(const char* what, Name& name) {
     if (!at(TokenKind::Identifier)) {
-      diags_.error(peek().span, std::string("expected the name of the ") + what + " after '" +
+      error(peek().span, std::string("expected the name of the ") + what + " after '" +
                                     what + "', found " + found());
       return false;
     }
@@ -642,7 +655,7 @@ class Parser {
     name.words = {w.text};
     name.span = w.span;
     if (at(TokenKind::Identifier)) {
-      diags_.error(peek().span, std::string("a ") + what + " name is one word; found '" +
+      error(peek().span, std::string("a ") + what + " name is one word; found '" +
                                     peek().text + "' after '" + w.text + "'");
       while (at(TokenKind::Identifier)) advance();
     }
@@ -682,7 +695,7 @@ class Parser {
     w->span = kw.to(w->close);
     if (aborted_) return w;
     if (!at(TokenKind::KwEnsure)) {
-      Diagnostic& d = diags_.error(afterPrevious(), "expected 'ensure ( ... )' after the body "
+      Diagnostic& d = error(afterPrevious(), "expected 'ensure ( ... )' after the body "
                                                     "of while '" +
                                                         w->name.text() + "', found " + found());
       Diagnostics::note(d, w->name.span, "an empty clause is written 'ensure ()'");
@@ -698,7 +711,7 @@ class Parser {
     Span kw = advance().span;
     c.span = kw;
     if (!at(TokenKind::LParen)) {
-      diags_.error(peek().span, "expected '(' after 'ensure', found " + found());
+      error(peek().span, "expected '(' after 'ensure', found " + found());
       return;
     }
     Span open = advance().span;
@@ -736,7 +749,7 @@ class Parser {
       }
       c.span = kw.to(afterPrevious());
     } else {
-      Diagnostic& d = diags_.error(peek().span,
+      Diagnostic& d = error(peek().span,
                                    "expected ')' to end the ensure clause, found " + found());
       Diagnostics::note(d, open, "to match this '('");
       while (!at(TokenKind::EndOfFile) && !at(TokenKind::RParen) && !at(TokenKind::Semicolon) &&
@@ -784,9 +797,9 @@ class Parser {
   }
   void rejectNestedBehaviours(const Predicate& p) {
     if (p.kind == Predicate::Kind::Behaviour) {
-      diags_.error(p.span, "ensure behaviours (" + quote(p.span) +
+      error(p.span, "ensure behaviours (" + quote(p.span) +
                                ") must be joined to the clause with '&&', not nested under "
-                               "'||', '!' or parentheses");
+                               "'||' or '!'");
       return;
     }
     for (const auto& ch : p.children) rejectNestedBehaviours(*ch);
@@ -831,7 +844,7 @@ class Parser {
     p->behaviour = std::make_unique<EnsureBehaviour>();
     Name name = words();
     if (!at(TokenKind::LParen)) {
-      Diagnostic& d = diags_.error(afterPrevious(), "expected '(' after '" + name.text() +
+      Diagnostic& d = error(afterPrevious(), "expected '(' after '" + name.text() +
                                                         "', found " + found());
       Diagnostics::note(d, name.span,
                         "an ensure behaviour is a call, e.g. '" + name.text() + "()'");
@@ -855,7 +868,7 @@ class Parser {
     } else if (at(TokenKind::Identifier)) {
       p->operand = nameArg();
     } else {
-      diags_.error(peek().span, "expected a representation, a symbol or a number, found " +
+      error(peek().span, "expected a representation, a symbol or a number, found " +
                                     found());
       return nullptr;
     }
@@ -869,7 +882,10 @@ class Parser {
     switch (peek().kind) {
       case TokenKind::Bang: {
         Span bang = advance().span;
-        if (at(TokenKind::Identifier)) return behaviourTerm(bang, true);
+        // `!B()` / `!raise mast()` is a prohibited behaviour; `!flag` negates a field.
+        if (at(TokenKind::Identifier) &&
+            (peek(1).kind == TokenKind::LParen || peek(1).kind == TokenKind::Identifier))
+          return behaviourTerm(bang, true);
         PredicatePtr inner = unary();
         if (!inner) return nullptr;
         auto p = std::make_unique<Predicate>();
@@ -883,7 +899,7 @@ class Parser {
         PredicatePtr inner = orExpr();
         if (!inner) return nullptr;
         if (!at(TokenKind::RParen)) {
-          Diagnostic& d = diags_.error(peek().span, "expected ')' in the predicate, found " +
+          Diagnostic& d = error(peek().span, "expected ')' in the predicate, found " +
                                                         found());
           Diagnostics::note(d, open, "to match this '('");
           return nullptr;
@@ -906,7 +922,7 @@ class Parser {
         p->op = comparisonOp(op.kind);
         p->op_span = op.span;
         if (isComparison(peek().kind)) {
-          diags_.error(peek().span,
+          error(peek().span,
                        "comparisons cannot be chained; join them with '&&' (e.g. 'a < b && b < "
                        "c')");
           return nullptr;
@@ -914,7 +930,7 @@ class Parser {
         return p;
       }
       default:
-        diags_.error(peek().span,
+        error(peek().span,
                      "expected an ensure behaviour, '!', a comparison or '(' in the ensure "
                      "clause, found " +
                          found());
@@ -931,6 +947,7 @@ class Parser {
   size_t pos_ = 0;
   size_t depth_ = 0;
   bool aborted_ = false;
+  Diagnostic discarded_;
   std::unordered_set<std::string> defined_;
 };
 

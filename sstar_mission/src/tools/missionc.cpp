@@ -327,9 +327,8 @@ int run(const Options& o) {
   stats.count("nodes", s.nodes);
   stats.count("edges", s.edges);
   stats.count("graph bytes", s.graph_bytes);
-  stats.ratio("bytes per node", s.nodes ? static_cast<double>(s.graph_bytes) /
-                                             static_cast<double>(s.nodes)
-                                       : 0.0);
+  stats.ratio("bytes per node",
+              s.nodes ? static_cast<double>(s.graph_bytes) / static_cast<double>(s.nodes) : 0.0);
   stats.ms("catalog", catalog_ms);
   stats.ms("lex", s.lex_ms);
   stats.ms("parse", s.parse_ms);
@@ -362,8 +361,9 @@ int run(const Options& o) {
   const int err = errno;
   stats.ms("output", msSince(t0));
   if (!written) {
-    std::cerr << kProgram << ": cannot write the output: "
-              << (err != 0 ? std::strerror(err) : "write error") << "\n";
+    std::cerr << kProgram
+              << ": cannot write the output: " << (err != 0 ? std::strerror(err) : "write error")
+              << "\n";
     return 1;
   }
   return 0;

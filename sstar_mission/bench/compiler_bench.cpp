@@ -1,0 +1,286 @@
+// Benchmark harness of the mission compiler (make bench). For generated
+// missions of 1k, 10k, 100k and 1M behaviour occurrences (phases, whiles,
+// every connector, numbers with units, representation arguments, ensure
+// clauses) it measures, in one run:
+//   - the baseline: a raw scan of the same text (memchr for ';'), in MB/s;
+//   - parse + check + intermediate graph (compileMission), in MB/s;
+//   - network construction (planNetwork + instantiate into an sstar_core
+//     network), in occurrences/s;
+//   - memory: graph bytes per IR node (Graph::memoryBytes) and the peak RSS
+//     growth per occurrence while compiling (/proc/self/status VmHWM after
+//     resetting it through /proc/self/clear_refs);
+//   - time per occurrence, 1M against 1k (linear scaling).
+// Each figure is the best of several repetitions (fewer for the big sizes),
+// which keeps the machine's noise out of the comparison. Targets are printed
+// with PASS/FAIL; the exit status is 0 either way (a noisy VM must not break
+// make bench), so read the table.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "sstar_core/network.h"
+#include "sstar_mission/compile.h"
+#include "sstar_mission/netplan.h"
+
+struct Landmark {
+  double x = 0, y = 0;
+};
+template <>
+struct sstar::RepresentationTraits<Landmark> {
+  static const char* typeName() { return "Landmark"; }
+  static sstar::FieldTable<Landmark> fields() {
+    return sstar::FieldTable<Landmark>().add("x", &Landmark::x).add("y", &Landmark::y);
+  }
+};
+
+namespace {
+
+using namespace sstar::mission;
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// A terminating behaviour that does nothing (the benchmark never runs the network).
+class Step : public sstar::PureBehaviour {
+ public:
+  sstar::CycleResult cycle(sstar::CycleContext&) override { return sstar::CycleResult::Succeeded; }
+};
+
+struct World {
+  World() {
+    auto add = [&](const char* name, sstar::Termination t, std::vector<sstar::ParamSpec> params,
+                   std::vector<sstar::SlotSpec> inputs) {
+      sstar::BehaviourManifest m;
+      m.name = name;
+      m.termination = t;
+      m.params = std::move(params);
+      m.inputs = std::move(inputs);
+      registry.add(m, [](const sstar::InstanceConfig&) { return std::make_unique<Step>(); });
+    };
+    using sstar::kNumberArg;
+    using sstar::kRepresentationArg;
+    using sstar::Termination;
+    add("Move", Termination::Terminating, {{"distance", "distance", kNumberArg, "m", 1.0, ""}},
+        {{"distance", "number", "", false, ""}});
+    add("Turn", Termination::Terminating, {{"angle", "angle", kNumberArg, "deg", 0.0, ""}},
+        {{"angle", "number", "", false, ""}});
+    add("Wait", Termination::Terminating, {{"duration", "duration", kNumberArg, "s", 1.0, ""}},
+        {{"duration", "number", "", false, ""}});
+    add("Look", Termination::Terminating, {}, {});
+    add("Track", Termination::Continuous,
+        {{"landmark", "landmark", kRepresentationArg, "", std::nullopt, ""}},
+        {{"landmark", "Landmark", "A", false, ""}});
+    add("Idle", Termination::Continuous, {}, {});
+    catalog = Catalog::fromRegistry(registry);
+    for (const char* name : {"A", "B"}) {
+      RepresentationInfo r;
+      r.name = name;
+      r.type = "Landmark";
+      catalog.addRepresentation(r);
+    }
+    RepresentationInfo level;
+    level.name = "Level";
+    level.type = "number";
+    level.fields = {FieldInfo{"value", "double", "m", ""}};
+    catalog.addRepresentation(level);
+  }
+  sstar::BehaviourRegistry registry;
+  Catalog catalog;
+};
+
+/// A mission of `occurrences` behaviour occurrences (a multiple of 10):
+/// phases of 10, alternating two shapes that between them use every
+/// connector and both lists, grouped ten at a time in while blocks with an
+/// ensure clause, declared first and run in sequence.
+std::string generate(size_t occurrences) {
+  const char* shapes[] = {
+      "Move(1.5m) starts with Look(); Turn(45deg) within Track(A); Wait(2s) during Look(); "
+      "Move(10cm) starts after 1s Wait(0.5); [Wait(0.5), Look())",
+      "Track(A) ends with Wait(1); Track(B) ends during Wait(2); (Track(A), Wait(1)]; "
+      "Move(0.5m); Turn(90deg); Look(); Look()",
+  };
+  size_t phases = occurrences / 10;
+  std::string out;
+  out.reserve(occurrences * 24);
+  for (size_t p = 0; p < phases; ++p) {
+    out += "phase P" + std::to_string(p) + " { " + shapes[p % 2] + " }\n";
+  }
+  size_t whiles = (phases + 9) / 10;
+  for (size_t w = 0; w < whiles; ++w) {
+    out += "while W" + std::to_string(w) + " {";
+    for (size_t p = w * 10; p < std::min(phases, w * 10 + 10); ++p) {
+      out += " P" + std::to_string(p) + ";";
+    }
+    out += " } ensure (0.5s Level >= 1cm && !Idle())\n";
+  }
+  out += "start\n";
+  for (size_t w = 0; w < whiles; ++w) out += "  W" + std::to_string(w) + ";\n";
+  out += "end\n";
+  return out;
+}
+
+long statusKiB(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  size_t n = std::strlen(key);
+  while (std::getline(in, line)) {
+    if (line.compare(0, n, key) == 0) return std::atol(line.c_str() + n + 1);
+  }
+  return -1;
+}
+void resetPeak() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+}
+
+struct Row {
+  size_t occurrences = 0;
+  double mb = 0;
+  double scan_mbs = 0, compile_mbs = 0, build_occ_s = 0;
+  double compile_s = 0, build_s = 0;
+  double lex_ms = 0, parse_ms = 0, elaborate_ms = 0, plan_ms = 0, instantiate_ms = 0;
+  size_t nodes = 0, instances = 0, rules = 0;
+  double bytes_per_node = 0, peak_per_occurrence = 0;
+};
+
+Row measure(World& world, size_t occurrences) {
+  Row row;
+  row.occurrences = occurrences;
+  std::string text = generate(occurrences);
+  row.mb = text.size() / 1e6;
+  int reps = occurrences >= 1000000 ? 2 : occurrences >= 100000 ? 3 : 10;
+
+  // Baseline: a raw scan of the same bytes.
+  double best = 1e30;
+  size_t found = 0;
+  for (int r = 0; r < std::max(reps, 5); ++r) {
+    auto t0 = Clock::now();
+    const char* p = text.data();
+    const char* end = p + text.size();
+    size_t n = 0;
+    while ((p = static_cast<const char*>(std::memchr(p, ';', end - p))) != nullptr) {
+      ++n;
+      ++p;
+    }
+    best = std::min(best, secondsSince(t0));
+    found += n;
+  }
+  row.scan_mbs = row.mb / best;
+
+  // Parse + check + IR.
+  best = 1e30;
+  CompileResult kept;
+  for (int r = 0; r < reps; ++r) {
+    SourceFile source("bench.sstar", text);
+    Diagnostics diags(source);
+    resetPeak();
+    long before = statusKiB("VmRSS:");
+    auto t0 = Clock::now();
+    CompileResult c = compileMission(source, world.catalog, diags);
+    double s = secondsSince(t0);
+    long peak = statusKiB("VmHWM:");
+    if (!c.ok) {
+      std::fprintf(stderr, "generated mission does not compile:\n%s\n",
+                   diags.rendered().substr(0, 2000).c_str());
+      std::exit(1);
+    }
+    if (s < best) {
+      best = s;
+      row.peak_per_occurrence = (peak - before) * 1024.0 / occurrences;
+      row.lex_ms = c.stats.lex_ms;
+      row.parse_ms = c.stats.parse_ms;
+      row.elaborate_ms = c.stats.elaborate_ms;
+    }
+    if (r + 1 == reps) kept = std::move(c);
+  }
+  row.compile_s = best;
+  row.compile_mbs = row.mb / best;
+  row.nodes = kept.graph.nodes().size();
+  row.bytes_per_node = static_cast<double>(kept.graph.memoryBytes()) / row.nodes;
+
+  // Network construction: plan, then instances and rules in a real network.
+  best = 1e30;
+  for (int r = 0; r < std::max(1, reps / 2); ++r) {
+    sstar::NetworkOptions o;
+    o.clock = std::make_shared<sstar::ManualClock>();
+    o.registry = &world.registry;
+    o.workers = 1;
+    auto net = std::make_unique<sstar::Network>(o);
+    net->add<Landmark>("A");
+    net->add<Landmark>("B");
+    net->add<double>("Level", 0);
+    auto t0 = Clock::now();
+    NetworkPlan plan = planNetwork(kept.graph, world.catalog);
+    double planned = secondsSince(t0);
+    instantiate(plan, *net);
+    double s = secondsSince(t0);
+    if (s < best) {
+      best = s;
+      row.plan_ms = planned * 1e3;
+      row.instantiate_ms = (s - planned) * 1e3;
+      row.instances = plan.instances.size();
+      row.rules = plan.rules.size();
+    }
+  }
+  row.build_s = best;
+  row.build_occ_s = occurrences / best;
+  if (found == 0) std::exit(1);  // keeps the scan from being optimised away
+  return row;
+}
+
+const char* verdict(bool ok) { return ok ? "PASS" : "FAIL"; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  size_t largest = 1000000;
+  if (argc > 1) largest = std::strtoul(argv[1], nullptr, 10);
+  World world;
+  std::vector<Row> rows;
+  for (size_t n = 1000; n <= largest; n *= 10) rows.push_back(measure(world, n));
+
+  std::printf("\nsstar_mission compiler benchmark (best of repetitions; one core)\n");
+  std::printf("%10s %8s %10s %10s %12s %9s %9s %9s %10s %12s\n", "occurr.", "MB", "scan MB/s",
+              "IR MB/s", "net occ/s", "IR nodes", "inst.", "rules", "B/IR node", "peak B/occ");
+  for (const Row& r : rows) {
+    std::printf("%10zu %8.2f %10.0f %10.1f %12.0f %9zu %9zu %9zu %10.0f %12.0f\n", r.occurrences,
+                r.mb, r.scan_mbs, r.compile_mbs, r.build_occ_s, r.nodes, r.instances, r.rules,
+                r.bytes_per_node, r.peak_per_occurrence);
+  }
+  std::printf("\nwhere the time goes (ms): lex, parse, check+IR | plan, instantiate\n");
+  for (const Row& r : rows) {
+    std::printf("%10zu %9.1f %9.1f %9.1f | %9.1f %9.1f\n", r.occurrences, r.lex_ms, r.parse_ms,
+                r.elaborate_ms, r.plan_ms, r.instantiate_ms);
+  }
+  const Row& small = rows.front();
+  const Row& big = rows.back();
+  double min_mbs = 1e30, min_occ = 1e30, max_node = 0;
+  for (const Row& r : rows) {
+    min_mbs = std::min(min_mbs, r.compile_mbs);
+    min_occ = std::min(min_occ, r.build_occ_s);
+    max_node = std::max(max_node, r.bytes_per_node);
+  }
+  double per_small = small.compile_s / small.occurrences;
+  double per_big = big.compile_s / big.occurrences;
+  double build_small = small.build_s / small.occurrences;
+  double build_big = big.build_s / big.occurrences;
+  std::printf("\ntargets (issue 3), the scan is the limit measured in the same run:\n");
+  std::printf("  parse+check+IR >= 50 MB/s:           slowest %.1f MB/s (scan %.0f MB/s)  %s\n",
+              min_mbs, big.scan_mbs, verdict(min_mbs >= 50));
+  std::printf("  network construction >= 500k occ/s:  slowest %.0f occ/s  %s\n", min_occ,
+              verdict(min_occ >= 500000));
+  std::printf("  time per occurrence, %zu vs %zu, within 2x:  compile %.2fx, network %.2fx  %s\n",
+              big.occurrences, small.occurrences, per_big / per_small, build_big / build_small,
+              verdict(per_big / per_small <= 2 && build_big / build_small <= 2));
+  std::printf("  <= 1 KiB per IR node:                largest %.0f B  %s\n", max_node,
+              verdict(max_node <= 1024));
+  return 0;
+}
