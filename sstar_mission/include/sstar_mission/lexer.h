@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sstar_mission/diagnostics.h"
@@ -57,13 +58,15 @@ const char* tokenKindName(TokenKind k);
 /// How the token is written, for messages ("';'", "'starts'", "a name").
 std::string describe(TokenKind k);
 
+/// One token. Its text views the SourceFile's text (no copy: a big mission
+/// has millions of tokens), so the source must outlive its tokens.
 struct Token {
   TokenKind kind = TokenKind::EndOfFile;
   Span span;
-  std::string text;   ///< the source text (names as written)
-  double number = 0;  ///< Number: the value as written, before units
-  std::string unit;   ///< Number: the unit suffix ("" = none)
-  Span unit_span;     ///< Number: where the unit is
+  std::string_view text;  ///< the source text (names as written; over-long ones truncated)
+  double number = 0;      ///< Number: the value as written, before units
+  std::string_view unit;  ///< Number: the unit suffix ("" = none)
+  Span unit_span;         ///< Number: where the unit is
 };
 
 struct LexerLimits {

@@ -1,5 +1,7 @@
 #include "sstar_mission/lexer.h"
 
+#include <algorithm>
+
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -113,8 +115,10 @@ constexpr Keyword kKeywords[] = {
     {"after", TokenKind::KwAfter},
 };
 
-bool isNameStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0 || c == '_'; }
-bool isNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
+bool isNameStart(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+}
+bool isNameChar(char c) { return isNameStart(c) || (c >= '0' && c <= '9'); }
 bool isDigit(char c) { return c >= '0' && c <= '9'; }
 
 /// All lexer state.
@@ -135,7 +139,7 @@ struct Lexer {
     Token t;
     t.kind = kind;
     t.span = {begin, pos};
-    t.text = std::string(text.substr(begin, pos - begin));
+    t.text = text.substr(begin, pos - begin);
     out.push_back(std::move(t));
   }
 
@@ -161,25 +165,36 @@ struct Lexer {
     }
   }
 
+  /// The keyword `word` spells, ignoring case when `fold`; null if none.
+  /// Keywords are 2 to 6 lower-case letters, so most names are rejected on
+  /// their length or first letter without comparing.
+  static const Keyword* keyword(std::string_view word, bool fold) {
+    if (word.size() < 2 || word.size() > 6) return nullptr;
+    auto lower = [](char c) {
+      return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
+    };
+    char first = fold ? lower(word[0]) : word[0];
+    for (const auto& k : kKeywords) {
+      if (k.text[0] != first || std::strlen(k.text) != word.size()) continue;
+      bool same = true;
+      for (size_t i = 1; i < word.size() && same; ++i)
+        same = (fold ? lower(word[i]) : word[i]) == k.text[i];
+      if (same) return &k;
+    }
+    return nullptr;
+  }
+
   void name() {
     uint32_t begin = pos;
     while (isNameChar(peek())) ++pos;
     std::string_view word = text.substr(begin, pos - begin);
-    for (const auto& k : kKeywords) {
-      if (word == k.text) {
-        push(k.kind, begin);
-        return;
-      }
+    if (const Keyword* k = keyword(word, false)) {
+      push(k->kind, begin);
+      return;
     }
-    if (word.size() <= 6) {
-      std::string lower(word);
-      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      for (const auto& k : kKeywords) {
-        if (lower == k.text) {
-          diags.warning(Span{begin, pos}, "'" + std::string(word) + "' is a name, not the keyword '" +
-                                              k.text + "': keywords are lower case");
-        }
-      }
+    if (const Keyword* k = keyword(word, true)) {
+      diags.warning(Span{begin, pos}, "'" + std::string(word) + "' is a name, not the keyword '" +
+                                          k->text + "': keywords are lower case");
     }
     if (word.size() > limits.max_name_length) {
       diags.error(Span{begin, pos}, "name is " + std::to_string(word.size()) +
@@ -188,7 +203,7 @@ struct Lexer {
     }
     push(TokenKind::Identifier, begin);
     if (out.back().text.size() > limits.max_name_length)
-      out.back().text.resize(limits.max_name_length);
+      out.back().text = out.back().text.substr(0, limits.max_name_length);
   }
 
   // number = ["-"] digits ["." digits] [("e"|"E") ["+"|"-"] digits] [unit]
@@ -223,11 +238,11 @@ struct Lexer {
       t.number = 0;
     }
     if (pos > unit_begin) {
-      t.unit = std::string(text.substr(unit_begin, pos - unit_begin));
+      t.unit = text.substr(unit_begin, pos - unit_begin);
       t.unit_span = {unit_begin, pos};
       if (t.unit.size() > limits.max_name_length) {
         diags.error(t.unit_span, "unit is " + std::to_string(t.unit.size()) + " characters long");
-        t.unit.resize(limits.max_name_length);
+        t.unit = t.unit.substr(0, limits.max_name_length);
       }
     }
   }
@@ -344,6 +359,10 @@ struct Lexer {
 
 std::vector<Token> lex(const SourceFile& source, Diagnostics& diags, const LexerLimits& limits) {
   Lexer lx{source, source.text(), diags, limits, 0, {}};
+  // Reserved, not touched: a token takes at least two bytes of text on
+  // average in any mission worth lexing, so this avoids regrowing (and
+  // copying) a vector of millions of tokens.
+  lx.out.reserve(std::min(source.text().size() / 3 + 16, limits.max_tokens + 1));
   lx.run();
   return std::move(lx.out);
 }

@@ -192,9 +192,9 @@ class Parser {
     const Token& t = peek();
     switch (t.kind) {
       case TokenKind::Identifier:
-        return "'" + t.text + "'";
+        return "'" + std::string(t.text) + "'";
       case TokenKind::Number:
-        return "the number '" + t.text + "'";
+        return "the number '" + std::string(t.text) + "'";
       default:
         return describe(t.kind);
     }
@@ -336,7 +336,7 @@ class Parser {
           where = where.to(advance().span);
           if (at(TokenKind::Number)) {
             const Token& n = advance();
-            delay = Number{n.number, n.unit, n.span, n.unit_span};
+            delay = Number{n.number, std::string(n.unit), n.span, n.unit_span};
           }
           return Connector::StartsAfter;
         }
@@ -356,7 +356,7 @@ class Parser {
         return Connector::EndsWith;
       case TokenKind::KwWith:
       case TokenKind::KwAfter:
-        error(t.span, std::string("'") + t.text +
+        error(t.span, "'" + std::string(t.text) +
                                  "' is part of a connector: 'starts with', 'starts after', "
                                  "'ends with'");
         advance();
@@ -409,7 +409,7 @@ class Parser {
     while (at(TokenKind::Identifier)) {
       if (!n.words.empty() && isDefinedName(peek()) && peek(1).kind != TokenKind::LParen) break;
       const Token& w = advance();
-      n.words.push_back(w.text);
+      n.words.emplace_back(w.text);
       n.span = n.span.to(w.span);
     }
     return n;
@@ -424,7 +424,7 @@ class Parser {
         if (isDefinedName(peek()) && peek(1).kind != TokenKind::LParen) {
           e->kind = Element::Kind::Use;
           const Token& w = advance();
-          e->use.words = {w.text};
+          e->use.words = {std::string(w.text)};
           e->use.span = e->span = w.span;
           return e;
         }
@@ -497,7 +497,7 @@ class Parser {
         const Token& n = advance();
         a.kind = Arg::Kind::Number;
         a.span = n.span;
-        a.number = Number{n.number, n.unit, n.span, n.unit_span};
+        a.number = Number{n.number, std::string(n.unit), n.span, n.unit_span};
       } else if (at(TokenKind::Identifier)) {
         a = nameArg();
       } else {
@@ -543,13 +543,13 @@ class Parser {
     Arg a;
     a.kind = Arg::Kind::Name;
     const Token& w = advance();
-    a.name.words = {w.text};
+    a.name.words = {std::string(w.text)};
     a.name.span = a.span = w.span;
     if (at(TokenKind::Dot)) {
       Span dot = advance().span;
       if (at(TokenKind::Identifier)) {
         const Token& f = advance();
-        a.field = f.text;
+        a.field = std::string(f.text);
         a.field_span = f.span;
         a.span = a.span.to(f.span);
       } else {
@@ -652,11 +652,12 @@ class Parser {
       return false;
     }
     const Token& w = advance();
-    name.words = {w.text};
+    name.words = {std::string(w.text)};
     name.span = w.span;
     if (at(TokenKind::Identifier)) {
       error(peek().span, std::string("a ") + what + " name is one word; found '" +
-                                    peek().text + "' after '" + w.text + "'");
+                                    std::string(peek().text) + "' after '" + std::string(w.text) +
+                                    "'");
       while (at(TokenKind::Identifier)) advance();
     }
     return true;
@@ -721,7 +722,7 @@ class Parser {
                      next == TokenKind::KwAnd || next == TokenKind::KwOr;
       if (!operand) {
         const Token& n = advance();
-        c.period = Number{n.number, n.unit, n.span, n.unit_span};
+        c.period = Number{n.number, std::string(n.unit), n.span, n.unit_span};
       }
     }
     bool quiet = false;  // an error inside already said what is wrong
@@ -864,7 +865,7 @@ class Parser {
       const Token& n = advance();
       p->operand.kind = Arg::Kind::Number;
       p->operand.span = n.span;
-      p->operand.number = Number{n.number, n.unit, n.span, n.unit_span};
+      p->operand.number = Number{n.number, std::string(n.unit), n.span, n.unit_span};
     } else if (at(TokenKind::Identifier)) {
       p->operand = nameArg();
     } else {
@@ -948,7 +949,7 @@ class Parser {
   size_t depth_ = 0;
   bool aborted_ = false;
   Diagnostic discarded_;
-  std::unordered_set<std::string> defined_;
+  std::unordered_set<std::string_view> defined_;  // views into the source text
 };
 
 }  // namespace
