@@ -54,6 +54,7 @@ if(CATKIN_ENABLE_TESTING)
     test/catalog_test.cpp
     test/diagnostics_test.cpp
     test/elaborate_test.cpp
+    test/golden_test.cpp
     test/ir_test.cpp
     test/lexer_test.cpp
     test/missionc_test.cpp

@@ -56,7 +56,9 @@ representations:
       - {name: blue, type: string}
   - name: CurrentTarget
     type: Target
-    description: The target the mission is after, as chosen by SelectCurrentTarget or found by ScanForTarget.
+    description: >-
+      The target the mission is after, as chosen by SelectCurrentTarget or
+      found by ScanForTarget.
     fields:
       - {name: id, type: string, description: Descriptor of the target}
       - {name: x, type: double, unit: m}
@@ -136,7 +138,8 @@ behaviours:
       - {name: mast, type: CameraMast, default: CameraMast}
       - {name: current, type: Target, default: CurrentTarget}
     params:
-      - {name: target, slot: target, kinds: [symbol, representation], description: The target to look for}
+      - {name: target, slot: target, kinds: [symbol, representation],
+         description: The target to look for}
   - name: GoToTarget
     description: Drive to the target (as for ScanForTarget) and stop in front of it.
     duration_estimate: 30.0
@@ -174,7 +177,9 @@ behaviours:
     outputs:
       - {name: targets, type: TargetList, default: TargetList}
   - name: MaintainSafeDistance
-    description: Back off whenever an obstacle is nearer than the distance (an ensure behaviour of 5.5.5).
+    description: >-
+      Back off whenever an obstacle is nearer than the distance (an ensure
+      behaviour of 5.5.5).
     termination: continuous
     period: 0.1
     incompatible: [Wander]
@@ -184,7 +189,8 @@ behaviours:
     outputs:
       - {name: locomotor, type: Locomotor, default: Locomotor}
     params:
-      - {name: distance, slot: distance, kinds: [number], unit: cm, default: 10, description: The smallest distance allowed}
+      - {name: distance, slot: distance, kinds: [number], unit: cm, default: 10,
+         description: The smallest distance allowed}
 
   # The rover of 3.1.5.
   - name: RaiseMast

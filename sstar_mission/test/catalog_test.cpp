@@ -727,6 +727,8 @@ TEST(CatalogFileError, FileShape) {
   // yaml-cpp 0.7 alone would hang on this one.
   Loaded comma("  ,\n");
   EXPECT_ONE_ERROR(comma, "m.yaml:1:3", "invalid YAML: unexpected ','");
+  Loaded late_comma("---\n,\n");
+  EXPECT_ONE_ERROR(late_comma, "m.yaml:2:1", "invalid YAML: unexpected ','");
   std::string line = "#" + std::string(1022, ' ') + "\n";
   std::string huge;
   while (huge.size() <= (16u << 20)) huge += line;
@@ -755,11 +757,53 @@ TEST(CatalogFileError, EveryProblemInOneRun) {
   - {name: A, termination: sometimes}
   - {name: B, period: soon}
   - {name: C, inputs: [{name: x, trigger: yes}]}
+  - {name: D, termination: contnuous, params: [{name: p}]}
+  - {name: E, reactive: true, termination: bad}
 )");
-  EXPECT_EQ(l.diags.errorCount(), 3u) << l.text();
-  EXPECT_NE(l.text().find("m.yaml:4:43: error: 'trigger' must be true or false, found 'yes'"),
-            std::string::npos)
-      << l.text();
+  expectAll(l, {
+                   "m.yaml:2:28: error: unknown termination 'sometimes' (one of 'terminating', "
+                   "'continuous')",
+                   "m.yaml:3:23: error: 'period' must be a number of seconds, found 'soon'",
+                   "m.yaml:4:43: error: 'trigger' must be true or false, found 'yes'",
+                   // A wrong key does not hide an independent problem of the same behaviour...
+                   "m.yaml:5:28: error: unknown termination 'contnuous'; did you mean "
+                   "'continuous'?",
+                   "m.yaml:5:55: error: behaviour 'D': parameter 'p' binds input slot 'p', which "
+                   "is not declared",
+                   "m.yaml:6:44: error: unknown termination 'bad'",
+               });
+  // ... but what validate() would say about the default that stands in for
+  // E's termination is not told.
+  EXPECT_EQ(l.diags.errorCount(), 6u) << l.text();
+}
+
+// An entry with a problem is left out of the catalog, but its other
+// problems still show, and references to it are not reported as unknown.
+TEST(CatalogFileError, BrokenEntriesAreStillChecked) {
+  Loaded l(R"(representations:
+  - {name: ProximitySensor, type: Proximity, role: sensr}
+behaviours:
+  - name: MaintainSafeDistance
+    termination: continous
+    inputs:
+      - {name: proximity, type: Proximity, default: ProximitySensor, trigger: true}
+      - {name: range, type: Proximity, default: ProximitySenser}
+    params:
+      - {name: distance, unit: cm, default: 10}
+)");
+  expectAll(l, {
+                   "m.yaml:2:52: error: unknown role 'sensr'; did you mean 'sensor'?",
+                   "m.yaml:5:18: error: unknown termination 'continous'; did you mean "
+                   "'continuous'?",
+                   "m.yaml:10:16: error: behaviour 'MaintainSafeDistance': parameter 'distance' "
+                   "binds input slot 'distance', which is not declared",
+                   "m.yaml:8:49: error: the default of input 'range' of 'MaintainSafeDistance' is "
+                   "'ProximitySenser', which is not a representation of the catalog; did you mean "
+                   "'ProximitySensor'?",
+               });
+  EXPECT_EQ(l.diags.errorCount(), 4u) << l.text();
+  EXPECT_TRUE(l.catalog.behaviours().empty());
+  EXPECT_TRUE(l.catalog.representations().empty());
 }
 
 TEST(CatalogFileError, NeverThrows) {

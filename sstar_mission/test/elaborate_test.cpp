@@ -114,6 +114,16 @@ TEST(Elaborate, ThesisRuleAllTopLevelWhilesButTheLastAreDefinitions) {
   EXPECT_NE(c.node("Z/B2"), nullptr);
   EXPECT_NE(c.node("Z/A/B1"), nullptr);
   EXPECT_EQ(c.node("A"), nullptr);  // A was only a definition
+  // Whiles separated by ';' are a sequence: both run.
+  Compiled s("start while A { B1() } ensure (); while Z { B2() } ensure () end", cat);
+  ASSERT_TRUE(s.result.ok) << s.diags.rendered();
+  EXPECT_NE(s.node("A/B1"), nullptr);
+  EXPECT_NE(s.node("Z/B2"), nullptr);
+  // With a declaration stage the body is run as written.
+  Compiled m("phase P { B1() } start while A { P } ensure () while Z { B2() } ensure () end", cat);
+  ASSERT_TRUE(m.result.ok) << m.diags.rendered();
+  EXPECT_NE(m.node("A/P/B1"), nullptr);
+  EXPECT_NE(m.node("Z/B2"), nullptr);
   // With other statements at the top level, whiles run where they stand.
   Compiled d("start B3(); while A { B1() } ensure () ; A end", cat);
   ASSERT_TRUE(d.result.ok) << d.diags.rendered();

@@ -42,7 +42,7 @@ struct Binding {
 
 /// How to build one instance. Everything optional falls back to the manifest.
 struct InstanceConfig {
-  /// Unique, stable, readable id, e.g. "W1/P1#2/B_GoToTarget". Default:
+  /// Unique, stable, readable id, e.g. "W1/P1_2/GoToTarget". Default:
   /// "<behaviour>#<n>".
   std::string id;
   /// Per manifest parameter, in order; missing or nullopt = the default.

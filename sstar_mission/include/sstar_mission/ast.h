@@ -70,6 +70,9 @@ struct Element {
   std::unique_ptr<PhaseDef> phase;              ///< Phase
   std::unique_ptr<WhileDef> while_block;        ///< While
   Span open, close;                             ///< lists: the brackets
+  /// A ';' separates it from the element before it in its sequence (the
+  /// thesis's rule for top-level whiles applies only to juxtaposed ones).
+  bool after_semicolon = false;
 };
 using ElementPtr = std::unique_ptr<Element>;
 

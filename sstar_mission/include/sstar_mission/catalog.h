@@ -116,7 +116,9 @@ class Catalog {
 
 /// Reads a manifest file (YAML, docs/catalog.md): behaviours, representations
 /// and the default behaviour, into `into`. Every problem goes to `diags`
-/// (whose source is `file`) with its line and column; returns false if any.
+/// (whose source is `file`) with its line and column; returns false if any
+/// error (warnings do not count). Never throws. Entries with problems of
+/// their own are left out; the rest of the file is added.
 bool loadManifestFile(const SourceFile& file, Catalog& into, Diagnostics& diags);
 
 /// Reads a symbol file (YAML, docs/catalog.md) into `into`; as above.

@@ -335,6 +335,9 @@ class MapView {
     return std::nullopt;
   }
 
+  /// Whether some list() was not a list, or was cut short.
+  bool listFailed() const { return list_failed_; }
+
   /// The items of a list with their positions; absent or null = no items.
   std::vector<std::pair<YAML::Node, Span>> list(const std::string& key) {
     std::vector<std::pair<YAML::Node, Span>> items;
@@ -342,6 +345,7 @@ class MapView {
     if (it == entries_.end() || it->second.value.IsNull()) return items;
     const YAML::Node& v = it->second.value;
     if (!v.IsSequence()) {
+      list_failed_ = true;
       fail(it->second.value_span,
            "'" + key + "' must be a list ('- ...' lines or [a, b]), found " + Reader::describe(v));
       return items;
@@ -350,6 +354,7 @@ class MapView {
       Span at = r_.span(item, it->second.value_span);
       if (!r_.visit(at)) {
         ok_ = false;
+        list_failed_ = true;
         break;
       }
       items.emplace_back(item, at);
@@ -368,6 +373,7 @@ class MapView {
   std::string what_;
   bool is_map_ = true;
   bool ok_ = true;
+  bool list_failed_ = false;
   std::map<std::string, Entry> entries_;
 };
 
@@ -413,11 +419,13 @@ std::optional<YAML::Node> loadDocument(Reader& r, const char* what) {
     std::istringstream in(text);
     YAML::Parser parser(in);
     DocumentStarts docs;
-    for (int i = 0; i < 2 && parser.HandleNextDocument(docs); ++i) {
+    for (int i = 0; i < 3 && parser.HandleNextDocument(docs); ++i) {
     }
     const std::vector<int>& starts = docs.starts;
-    if (starts.size() >= 2 && starts[1] <= starts[0]) {
-      const size_t pos = std::min(static_cast<size_t>(std::max(starts[1], 0)), text.size());
+    size_t stuck = 1;
+    while (stuck < starts.size() && starts[stuck] > starts[stuck - 1]) ++stuck;
+    if (stuck < starts.size()) {
+      const size_t pos = std::min(static_cast<size_t>(std::max(starts[stuck], 0)), text.size());
       r.diags().error(
           Span::at(static_cast<uint32_t>(pos)),
           "invalid YAML: unexpected " + (pos < text.size() ? "'" + std::string(1, text[pos]) + "'"
@@ -446,7 +454,7 @@ struct ParsedRepresentation {
 };
 
 struct ParsedSlot {
-  Span entry, name, type, default_rep, trigger;
+  Span entry, name, default_rep, trigger;
 };
 
 struct ParsedParam {
@@ -455,7 +463,8 @@ struct ParsedParam {
 
 struct ParsedBehaviour {
   BehaviourManifest manifest;
-  bool ok = true;
+  bool ok = true;        // no problem of its own: it may join the catalog
+  bool complete = true;  // its name, slots and parameters were all read
   Span entry, name, reactive, instant, period, duration, inputs_key;
   std::vector<ParsedSlot> inputs, outputs;
   std::vector<ParsedParam> params;
@@ -479,8 +488,9 @@ std::optional<FieldInfo> readField(Reader& r, const YAML::Node& node, Span at) {
              "unknown unit '" + *u + "'" +
                  (hint.empty() ? " (units: " + joinQuoted(unitNames()) + ")" : hint));
     } else if (!unit->si) {
-      // Representations hold SI values (docs/runtime.md); a field declared
-      // in another unit would be compared at the wrong scale.
+      // Values reach the runtime in SI units (ParamSpec::unit), so that is
+      // what representations hold; a field declared in another unit would
+      // be compared at the wrong scale.
       m.fail(m.valueSpan("unit"), "a field's unit is the SI unit its value is stored in: '" + *u +
                                       "' measures " + unit->dimension + ", write '" +
                                       siUnitOf(unit->dimension) + "'");
@@ -551,7 +561,6 @@ bool readSlot(Reader& r, const YAML::Node& node, Span at, bool input, SlotSpec& 
   }
   where.name = m.valueSpan("name");
   if (auto t = m.string("type")) slot.type = *t;
-  where.type = m.valueSpan("type");
   if (auto d = m.string("default")) slot.default_rep = *d;
   where.default_rep = m.valueSpan("default");
   // An output's trigger is read and left to validate(), whose message
@@ -698,15 +707,30 @@ ParsedBehaviour readBehaviour(Reader& r, const YAML::Node& node, Span at) {
   if (auto s = m.name("name", true)) bm.name = *s;
   p.name = m.valueSpan("name");
   if (auto d = m.string("description", true)) bm.description = *d;
+  // Whether the keys validate() combines were read; where one was not, its
+  // default stands in, and what validate() says about the mix is not told.
+  bool modes_ok = true;
   if (auto t = m.choice<Termination>("termination", {{"terminating", Termination::Terminating},
-                                                     {"continuous", Termination::Continuous}}))
+                                                     {"continuous", Termination::Continuous}})) {
     bm.termination = *t;
+  } else {
+    modes_ok = modes_ok && !m.has("termination");
+  }
   if (auto s = m.choice<StartMode>("start_mode", {{"immediate", StartMode::Immediate},
-                                                  {"on_trigger", StartMode::OnTrigger}}))
+                                                  {"on_trigger", StartMode::OnTrigger}})) {
     bm.start_mode = *s;
-  if (auto b = m.boolean("reactive")) bm.reactive = *b;
-  if (auto b = m.boolean("prohibits")) bm.prohibits = *b;
-  if (auto b = m.boolean("instant")) bm.instant = *b;
+  } else {
+    modes_ok = modes_ok && !m.has("start_mode");
+  }
+  for (auto [key, flag] : {std::pair<const char*, bool*>{"reactive", &bm.reactive},
+                           {"prohibits", &bm.prohibits},
+                           {"instant", &bm.instant}}) {
+    if (auto b = m.boolean(key)) {
+      *flag = *b;
+    } else {
+      modes_ok = modes_ok && !m.has(key);
+    }
+  }
   p.reactive = m.keySpan("reactive");
   p.instant = m.keySpan("instant");
   p.period = m.valueSpan("period");
@@ -733,12 +757,16 @@ ParsedBehaviour readBehaviour(Reader& r, const YAML::Node& node, Span at) {
     bm.incompatible.push_back(item.Scalar());
     p.incompatible.push_back(item_at);
   }
+  // Whether every slot and parameter was read: without one, validate()
+  // would report what is missing as a mistake of the rest.
+  bool parts_ok = true;
   for (bool input : {true, false}) {
     for (const auto& [item, item_at] : m.list(input ? "inputs" : "outputs")) {
       SlotSpec slot;
       ParsedSlot where;
       if (!readSlot(r, item, item_at, input, slot, where)) {
         m.spoil();
+        parts_ok = false;
         continue;
       }
       (input ? bm.inputs : bm.outputs).push_back(std::move(slot));
@@ -750,17 +778,24 @@ ParsedBehaviour readBehaviour(Reader& r, const YAML::Node& node, Span at) {
     ParsedParam where;
     if (!readParam(r, item, item_at, param, where)) {
       m.spoil();
+      parts_ok = false;
       continue;
     }
     bm.params.push_back(std::move(param));
     p.params.push_back(where);
   }
-  if (!m.ok()) {
-    // The manifest is incomplete; validate() would report follow-on problems.
+  p.ok = m.ok();
+  if (bm.name.empty() || !parts_ok || m.listFailed() || r.exhausted()) {
     p.ok = false;
+    p.complete = false;
     return p;
   }
+  // validate() runs even when a plain key had a problem, so that a file's
+  // independent mistakes all show in one run.
   for (const std::string& problem : bm.validate()) {
+    const bool combines_modes =
+        problem.rfind("a reactive", 0) == 0 || problem.rfind("an instant", 0) == 0;
+    if (combines_modes && !modes_ok) continue;
     std::string message = "behaviour '" + bm.name + "': " + problem;
     for (size_t i = 0; i < bm.params.size(); ++i) {
       const std::string& slot = bm.params[i].slot;
@@ -793,9 +828,12 @@ ParsedBehaviour readBehaviour(Reader& r, const YAML::Node& node, Span at) {
 /// representations are in it by now) and writes the names found by key as
 /// they are declared, so the runtime, which matches exact names, finds them.
 bool resolveBehaviour(Reader& r, const Catalog& catalog, ParsedBehaviour& p,
-                      const std::vector<std::string>& file_behaviours) {
+                      const std::vector<std::string>& file_behaviours,
+                      const std::map<std::string, std::string>& broken_representations) {
   BehaviourManifest& bm = p.manifest;
   bool ok = true;
+  std::vector<std::string> known = catalog.representationNames();
+  for (const auto& [key, name] : broken_representations) known.push_back(name);
   for (bool input : {true, false}) {
     auto& slots = input ? bm.inputs : bm.outputs;
     auto& spans = input ? p.inputs : p.outputs;
@@ -803,12 +841,16 @@ bool resolveBehaviour(Reader& r, const Catalog& catalog, ParsedBehaviour& p,
       SlotSpec& s = slots[i];
       if (s.default_rep.empty()) continue;
       const RepresentationInfo* rep = catalog.findRepresentation(s.default_rep);
+      if (!rep && broken_representations.count(representationKey(s.default_rep)) != 0) {
+        ok = false;  // declared in the file, with problems reported there
+        continue;
+      }
       if (!rep) {
         r.diags().error(spans[i].default_rep,
                         "the default of " + std::string(input ? "input" : "output") + " '" +
                             s.name + "' of '" + bm.name + "' is '" + s.default_rep +
                             "', which is not a representation of the catalog" +
-                            suggestion(s.default_rep, catalog.representationNames()));
+                            suggestion(s.default_rep, known));
         ok = false;
         continue;
       }
@@ -878,10 +920,14 @@ bool loadManifestFile(const SourceFile& file, Catalog& into, Diagnostics& diags)
     // Representations first: behaviours refer to them.
     std::map<std::string, Span> rep_names;
     std::map<std::string, std::pair<std::string, Span>> rep_keys;
+    std::map<std::string, std::string> broken_reps;  // key -> name
     for (const auto& [item, item_at] : top.list("representations")) {
       if (r.exhausted()) break;
       ParsedRepresentation p = readRepresentation(r, item, item_at);
-      if (!p.ok) continue;
+      if (!p.ok) {
+        if (!p.info.name.empty()) broken_reps.emplace(representationKey(p.info.name), p.info.name);
+        continue;
+      }
       const RepresentationInfo& info = p.info;
       if (auto seen = rep_names.find(info.name); seen != rep_names.end()) {
         Diagnostic& d =
@@ -945,28 +991,28 @@ bool loadManifestFile(const SourceFile& file, Catalog& into, Diagnostics& diags)
       behaviours.push_back(std::move(p));
     }
     for (ParsedBehaviour& p : behaviours) {
-      if (!p.ok) continue;
-      if (!resolveBehaviour(r, into, p, names)) continue;
-      into.addBehaviour(std::move(p.manifest));
+      // Broken behaviours are checked too, for the problems they have besides.
+      if (!p.complete) continue;
+      const bool resolved = resolveBehaviour(r, into, p, names, broken_reps);
+      if (p.ok && resolved) into.addBehaviour(std::move(p.manifest));
     }
 
     if (top.has("default_behaviour") && !r.exhausted()) {
       if (auto d = top.name("default_behaviour", false)) {
         // A behaviour of this file that had problems still counts as
-        // declared, so the only message is the one about the behaviour.
+        // declared, so the only message is the one about the behaviour (and
+        // the default stays unset, as that behaviour is not in the catalog).
         const BehaviourManifest* b = into.findBehaviour(*d);
-        std::string found = b ? b->name : "";
-        for (const auto& n : names) {
-          if (found.empty() && behaviourKey(n) == behaviourKey(*d)) found = n;
-        }
-        if (found.empty()) {
+        bool declared = b != nullptr;
+        for (const auto& n : names) declared = declared || behaviourKey(n) == behaviourKey(*d);
+        if (b) {
+          into.default_behaviour = b->name;
+        } else if (!declared) {
           std::vector<std::string> all = into.behaviourNames();
           all.insert(all.end(), names.begin(), names.end());
           diags.error(top.valueSpan("default_behaviour"),
                       "the default behaviour '" + *d + "' is not a behaviour of the catalog" +
                           suggestion(*d, all));
-        } else {
-          into.default_behaviour = found;
         }
       }
     }

@@ -84,7 +84,7 @@ class Elaborator {
     }
     uint64_t total = 2;  // the mission's Start and End
     std::vector<const Element*> stage = executionStage(m, total);
-    if (m.complete && stage.empty()) {
+    if (m.complete && stage.empty() && !diags_.hasErrors()) {
       diags_.warning(m.start_kw, "the mission runs nothing: every phase and while in it is only "
                                  "a definition");
     }
@@ -173,6 +173,8 @@ class Elaborator {
       define(nullptr, items[first]->phase.get(), nullptr);
       ++first;
     }
+    // Only juxtaposed whiles (the Yacc grammar's `whiles: while phases
+    // whiles`, no ';'): whiles separated by ';' are a sequence to run.
     bool only_definitions = first < items.size();
     const Element* last_while = nullptr;
     for (size_t k = first; k < items.size(); ++k) {
@@ -181,6 +183,7 @@ class Elaborator {
       } else if (items[k]->kind != Element::Kind::Phase) {
         only_definitions = false;
       }
+      if (k > first && items[k]->after_semicolon) only_definitions = false;
     }
     if (only_definitions && last_while != nullptr) {
       for (size_t k = first; k < items.size(); ++k) {

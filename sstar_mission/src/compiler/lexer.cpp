@@ -192,7 +192,9 @@ struct Lexer {
       push(k->kind, begin);
       return;
     }
-    if (const Keyword* k = keyword(word, true)) {
+    // START and END are reported by the parser, which also recovers from them.
+    if (const Keyword* k = keyword(word, true);
+        k != nullptr && k->kind != TokenKind::KwStart && k->kind != TokenKind::KwEnd) {
       diags.warning(Span{begin, pos}, "'" + std::string(word) + "' is a name, not the keyword '" +
                                           k->text + "': keywords are lower case");
     }

@@ -3,6 +3,8 @@
 #include "sstar_mission/parser.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <unordered_set>
 
 namespace sstar::mission {
@@ -133,6 +135,10 @@ class Parser {
     if (aborted_) return m;
     if (at(TokenKind::KwStart)) {
       m.start_kw = advance().span;
+    } else if (caseless("start")) {
+      error(peek().span, "expected 'start', found '" + std::string(peek().text) +
+                             "': keywords are lower case");
+      m.start_kw = advance().span;
     } else {
       Diagnostic& d = error(peek().span, "expected 'start', found " + found());
       Diagnostics::note(d, peek().span,
@@ -152,6 +158,10 @@ class Parser {
     if (at(TokenKind::KwEnd)) {
       m.end_kw = advance().span;
       m.complete = true;
+    } else if (caseless("end")) {
+      error(peek().span, "expected 'end', found '" + std::string(peek().text) +
+                             "': keywords are lower case");
+      m.end_kw = advance().span;
     } else {
       Diagnostic& d = error(peek().span, "expected 'end' to finish the mission, found " +
                                                     found());
@@ -183,6 +193,16 @@ class Parser {
     advance();
     return true;
   }
+  /// The current token is a name that spells `keyword` in another case.
+  bool caseless(const char* keyword) const {
+    const Token& t = peek();
+    if (t.kind != TokenKind::Identifier || t.text.size() != std::strlen(keyword)) return false;
+    for (size_t i = 0; i < t.text.size(); ++i) {
+      if (std::tolower(static_cast<unsigned char>(t.text[i])) != keyword[i]) return false;
+    }
+    return true;
+  }
+
   /// Where a missing token goes: just after the previous token.
   Span afterPrevious() const {
     if (pos_ == 0) return Span::at(peek().span.begin);
@@ -275,12 +295,15 @@ class Parser {
     seq.span = Span{peek().span.begin, peek().span.begin};
     const Element* previous = nullptr;
     bool need_separator = false;
+    bool semicolon = false;
     while (!aborted_) {
       if (accept(TokenKind::Semicolon)) {
         need_separator = false;
+        semicolon = previous != nullptr;
         continue;
       }
       if (at(stop) || at(TokenKind::EndOfFile)) break;
+      if (stop == TokenKind::KwEnd && caseless("end") && peek(1).kind == TokenKind::EndOfFile) break;
       if (at(TokenKind::KwEnd) || at(TokenKind::RBrace)) {
         if (stop == TokenKind::RBrace) break;  // the caller reports the missing '}'
         error(peek().span, "unexpected '}' with no '{' open");
@@ -309,6 +332,8 @@ class Parser {
         continue;
       }
       need_separator = !juxtaposable(*e);
+      e->after_semicolon = semicolon;
+      semicolon = false;
       seq.span.end = e->span.end;
       seq.items.push_back(std::move(e));
       previous = seq.items.back().get();
