@@ -10,7 +10,7 @@ build=(build-essential cmake catkin python3-catkin-pkg python3-empy ros-core-dev
        ros-message-generation ros-message-runtime
        ros-std-msgs libstd-msgs-dev ros-geometry-msgs libgeometry-msgs-dev
        ros-actionlib-msgs libactionlib-msgs-dev python3-actionlib-msgs
-       libgtest-dev googletest libyaml-cpp-dev)
+       libgtest-dev googletest libyaml-cpp-dev liburdfdom-dev liburdfdom-tools)
 test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-rt-dev graphviz)
 bench=("${build[@]}" libbenchmark-dev)
 demo=("${build[@]}")
