@@ -1,6 +1,7 @@
 #include "sstar_core/network.h"
 
 #include <algorithm>
+#include <new>
 #include <sstream>
 #include <unordered_set>
 
@@ -8,6 +9,10 @@
 
 namespace sstar {
 namespace detail {
+
+std::string_view Runtime::InstanceId::operator()(const BehaviourInstance* i) const {
+  return i->id();
+}
 
 // --- Executor -------------------------------------------------------------
 
@@ -191,8 +196,20 @@ void DaemonGate::close() {
   while (in_flight.load(std::memory_order_seq_cst) != 0) std::this_thread::yield();
 }
 
-RuleState::RuleState(Runtime& rt, TemporalRule rule)
-    : rt_(rt), rule_(std::move(rule)), seen_(rule_.sources.size(), false) {}
+RuleState::RuleState(Runtime& rt, TemporalRule rule) : rt_(rt), rule_(std::move(rule)) {
+  const size_t n = rule_.sources.size();
+  unsigned char* at = inline_;
+  if (n > kInline) {
+    more_.reset(new unsigned char[n * sizeof(RuleWatcher)]);  // operator new aligns it
+    at = more_.get();
+  }
+  watchers_ = reinterpret_cast<RuleWatcher*>(at);
+  for (size_t i = 0; i < n; ++i) new (at + i * sizeof(RuleWatcher)) RuleWatcher(this, i);
+}
+
+RuleState::~RuleState() {
+  for (size_t i = 0; i < rule_.sources.size(); ++i) watchers_[i].~RuleWatcher();
+}
 
 void RuleWatcher::onChange(const ChangeEvent& ev) {
   if (ev.transition != nullptr) rule_->onSourceEvent(index_, *ev.transition, ev.stamp);
@@ -218,12 +235,12 @@ void RuleState::onSourceEvent(size_t index, const StatusTransition& tr, Time t) 
   bool complete = false;
   {
     std::lock_guard<std::mutex> lock(lock_);
-    if (!seen_[index]) {
-      seen_[index] = true;
+    if (!watchers_[index].seen_) {
+      watchers_[index].seen_ = true;
       ++count_;
     }
-    if (count_ == seen_.size()) {
-      std::fill(seen_.begin(), seen_.end(), false);
+    if (count_ == rule_.sources.size()) {
+      for (size_t i = 0; i < rule_.sources.size(); ++i) watchers_[i].seen_ = false;
       count_ = 0;
       complete = true;
     }
@@ -284,7 +301,7 @@ Runtime::Runtime(NetworkOptions options) : options_(std::move(options)) {
   registry_ = options_.registry != nullptr ? options_.registry : &BehaviourRegistry::global();
   exceptions_ = std::make_shared<ExceptionQueue>("sstar/exceptions", options_.exception_capacity);
   exceptions_->setObserver([this](const ExceptionRecord& rec) { traceException(rec); });
-  reps_[exceptions_->name()] = exceptions_;
+  reps_.insert(exceptions_);
   executor_ = std::make_unique<Executor>(options_.workers, idle_, internal_errors_);
   timers_ = std::make_unique<TimerService>(*clock_, idle_, internal_errors_);
 }
@@ -362,8 +379,7 @@ std::vector<BehaviourInstance*> Runtime::resolve(const std::vector<std::string>&
     if (it != by_type_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
   }
   for (const auto& id : ids) {
-    auto it = by_id_.find(id);
-    if (it != by_id_.end()) out.push_back(it->second);
+    if (BehaviourInstance* const* i = by_id_.find(id)) out.push_back(*i);
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -384,9 +400,16 @@ Network::~Network() = default;
 void Network::addRepresentation(std::shared_ptr<Representation> rep) {
   if (!rep) throw ConfigError("addRepresentation: null representation");
   std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  auto [it, inserted] = rt_->reps_.emplace(rep->name(), rep);
-  if (!inserted)
+  if (!rt_->reps_.insert(rep))
     throw ConfigError("representation '" + rep->name() + "' already exists in the network");
+}
+
+void Network::reserve(size_t instances, size_t rules) {
+  std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
+  rt_->by_id_.reserve(rt_->by_id_.size() + instances);
+  // Most instances of a compiled mission bind a number of their own.
+  rt_->reps_.reserve(rt_->reps_.size() + instances);
+  rt_->rules_.reserve(rt_->rules_.size() + rules);
 }
 
 std::shared_ptr<SimpleRepresentation> Network::addNumber(std::string name, double value) {
@@ -397,14 +420,21 @@ std::shared_ptr<SimpleRepresentation> Network::addNumber(std::string name, doubl
 
 std::shared_ptr<Representation> Network::representation(const std::string& name) const {
   std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  auto it = rt_->reps_.find(name);
-  return it == rt_->reps_.end() ? nullptr : it->second;
+  const auto* r = rt_->reps_.find(name);
+  return r == nullptr ? nullptr : *r;
 }
 
 std::vector<std::shared_ptr<Representation>> Network::representations() const {
   std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
+  std::vector<std::pair<std::string_view, std::shared_ptr<Representation>>> named;
+  named.reserve(rt_->reps_.size());
+  rt_->reps_.forEach(
+      [&](const std::shared_ptr<Representation>& r) { named.emplace_back(r->name(), r); });
+  std::sort(named.begin(), named.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::shared_ptr<Representation>> out;
-  for (const auto& r : rt_->reps_) out.push_back(r.second);
+  out.reserve(named.size());
+  for (auto& n : named) out.push_back(std::move(n.second));
   return out;
 }
 
@@ -423,14 +453,15 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
                       "' (registered: " + joinNames(rt_->registry_->names()) + ")");
   }
   const BehaviourManifest& m = entry->manifest;
-  std::string id = cfg.id;
-  if (id.empty()) {
+  if (cfg.id.empty()) {
     std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
-    id = behaviour + "#" + std::to_string(++rt_->type_counter_[behaviour]);
+    cfg.id = behaviour + "#" + std::to_string(++rt_->type_counter_[behaviour]);
   }
-  const std::string where = "instance '" + id + "' of " + behaviour;
+  const std::string& id = cfg.id;
+  // Only for messages: made when one is thrown.
+  auto where = [&] { return "instance '" + id + "' of " + behaviour; };
   if (cfg.arguments.size() > m.params.size() || cfg.numbers.size() > m.params.size()) {
-    throw ConfigError(where + ": " +
+    throw ConfigError(where() + ": " +
                       std::to_string(std::max(cfg.arguments.size(), cfg.numbers.size())) +
                       " arguments given, the behaviour takes " + std::to_string(m.params.size()));
   }
@@ -438,35 +469,31 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
   std::vector<Binding> inputs(m.inputs.size());
   std::vector<Binding> outputs(m.outputs.size());
   std::vector<std::shared_ptr<Representation>> numbers;
-  auto lookup = [&](const std::string& name, const std::string& what) {
-    auto rep = representation(name);
+  auto lookup = [&](const SlotSpec& slot, const char* kind) {
+    auto rep = representation(slot.default_rep);
     if (!rep)
-      throw ConfigError(where + ": " + what + " names representation '" + name +
+      throw ConfigError(where() + ": the default of " + kind + " '" + slot.name +
+                        "' names representation '" + slot.default_rep +
                         "', which the network does not have");
     return rep;
   };
   for (size_t i = 0; i < m.inputs.size(); ++i) {
-    if (!m.inputs[i].default_rep.empty()) {
-      inputs[i].rep =
-          lookup(m.inputs[i].default_rep, "the default of input '" + m.inputs[i].name + "'");
-    }
+    if (!m.inputs[i].default_rep.empty()) inputs[i].rep = lookup(m.inputs[i], "input");
   }
   for (size_t i = 0; i < m.outputs.size(); ++i) {
-    if (!m.outputs[i].default_rep.empty()) {
-      outputs[i].rep =
-          lookup(m.outputs[i].default_rep, "the default of output '" + m.outputs[i].name + "'");
-    }
+    if (!m.outputs[i].default_rep.empty()) outputs[i].rep = lookup(m.outputs[i], "output");
   }
   for (size_t i = 0; i < m.params.size(); ++i) {
     const ParamSpec& p = m.params[i];
     int slot = m.inputIndex(p.slot);
-    std::optional<Binding> arg = i < cfg.arguments.size() ? cfg.arguments[i] : std::nullopt;
+    // Read in place (copying a binding copies a shared_ptr and a string).
+    const std::optional<Binding>* arg = i < cfg.arguments.size() ? &cfg.arguments[i] : nullptr;
     std::optional<double> number = i < cfg.numbers.size() ? cfg.numbers[i] : std::nullopt;
-    if (arg) {
-      if (!arg->rep)
-        throw ConfigError(where + ": argument " + std::to_string(i + 1) + " ('" + p.name +
+    if (arg != nullptr && arg->has_value()) {
+      if (!(*arg)->rep)
+        throw ConfigError(where() + ": argument " + std::to_string(i + 1) + " ('" + p.name +
                           "') is bound to nothing");
-      inputs[slot] = *arg;
+      inputs[slot] = **arg;
     } else if (number || (!inputs[slot].rep && p.default_number)) {
       // Added to the network only once every check has passed.
       auto rep = std::make_shared<SimpleRepresentation>(id + "." + p.name,
@@ -478,23 +505,23 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
   for (const auto& [slot_name, binding] : cfg.slots) {
     int in = m.inputIndex(slot_name);
     int out = m.outputIndex(slot_name);
-    if (in < 0 && out < 0) throw ConfigError(where + ": no slot named '" + slot_name + "'");
-    if (!binding.rep) throw ConfigError(where + ": slot '" + slot_name + "' is bound to nothing");
+    if (in < 0 && out < 0) throw ConfigError(where() + ": no slot named '" + slot_name + "'");
+    if (!binding.rep) throw ConfigError(where() + ": slot '" + slot_name + "' is bound to nothing");
     if (in >= 0) inputs[in] = binding;
     if (out >= 0) outputs[out] = binding;
   }
   auto check = [&](const SlotSpec& spec, const Binding& b, const char* kind) {
     if (!b.rep) {
-      throw ConfigError(where + ": " + kind + " '" + spec.name +
+      throw ConfigError(where() + ": " + kind + " '" + spec.name +
                         "' is not bound (pass an argument or give the manifest a default)");
     }
     if (!spec.type.empty() && spec.type != b.rep->type()) {
-      throw ConfigError(where + ": " + kind + " '" + spec.name +
+      throw ConfigError(where() + ": " + kind + " '" + spec.name +
                         "' needs a representation of type '" + spec.type + "', but '" +
                         b.rep->name() + "' is a '" + b.rep->type() + "'");
     }
     if (!b.field.empty() && !b.rep->hasField(b.field)) {
-      throw ConfigError(where + ": representation '" + b.rep->name() + "' has no field '" +
+      throw ConfigError(where() + ": representation '" + b.rep->name() + "' has no field '" +
                         b.field + "' (fields: " + joinNames(b.rep->fieldNames()) + ")");
     }
   };
@@ -504,35 +531,40 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
       cfg.start_mode.value_or(m.start_mode) == StartMode::Immediate &&
       m.termination == Termination::Terminating) {
     throw ConfigError(
-        where +
+        where() +
         ": a reactive, terminating behaviour must start on a trigger (StartMode::OnTrigger), "
         "or it would restart the moment it ends");
   }
-  cfg.id = id;
 
   if (m.instant && cfg.reactive.value_or(false)) {
-    throw ConfigError(where +
+    throw ConfigError(where() +
                       ": a pseudo-behaviour ends the instant it starts and cannot be reactive");
   }
   if (cfg.period && (cfg.period->count() <= 0 || *cfg.period > seconds(1e6))) {
-    throw ConfigError(where + ": the period must be positive and at most 1e6 s");
+    throw ConfigError(where() + ": the period must be positive and at most 1e6 s");
   }
   if (instance(id) != nullptr) throw ConfigError("an instance with id '" + id + "' already exists");
 
   std::unique_ptr<PureBehaviour> pure = entry->factory(cfg);
-  if (!pure) throw ConfigError(where + ": the behaviour's factory returned nothing");
+  if (!pure) throw ConfigError(where() + ": the behaviour's factory returned nothing");
+  // The id moves into the instance (the factory has seen it): from here on
+  // it is ref.id().
   std::unique_ptr<BehaviourInstance> inst(new BehaviourInstance(
-      *rt_, m, id, std::move(pure), std::move(inputs), std::move(outputs), cfg));
+      *rt_, m, std::move(cfg.id), std::move(pure), std::move(inputs), std::move(outputs), cfg));
   BehaviourInstance& ref = *inst;
   std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  if (rt_->by_id_.count(id) != 0)
-    throw ConfigError("an instance with id '" + id + "' already exists");
-  for (const auto& n : numbers) {
-    if (rt_->reps_.count(n->name()) != 0)
-      throw ConfigError(where + ": representation '" + n->name() + "' already exists");
+  // Inserted straight away (one lookup each) and taken out again if a later
+  // one is taken: nothing of the instance stays when it throws. Keyed by the
+  // instance's own id.
+  if (!rt_->by_id_.insert(&ref))
+    throw ConfigError("an instance with id '" + ref.id() + "' already exists");
+  for (size_t k = 0; k < numbers.size(); ++k) {
+    if (rt_->reps_.insert(numbers[k])) continue;
+    for (size_t j = 0; j < k; ++j) rt_->reps_.erase(numbers[j]->name());
+    rt_->by_id_.erase(ref.id());
+    throw ConfigError("instance '" + ref.id() + "' of " + behaviour + ": representation '" +
+                      numbers[k]->name() + "' already exists");
   }
-  for (const auto& n : numbers) rt_->reps_.emplace(n->name(), n);
-  rt_->by_id_[id] = &ref;
   rt_->by_type_[behaviour].push_back(&ref);
   rt_->instances_.push_back(std::move(inst));
   lock.unlock();
@@ -542,8 +574,8 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
 
 BehaviourInstance* Network::instance(const std::string& id) const {
   std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  auto it = rt_->by_id_.find(id);
-  return it == rt_->by_id_.end() ? nullptr : it->second;
+  BehaviourInstance* const* i = rt_->by_id_.find(id);
+  return i == nullptr ? nullptr : *i;
 }
 
 std::vector<BehaviourInstance*> Network::instances() const {
@@ -570,12 +602,10 @@ void Network::addRule(TemporalRule rule) {
                       "': the delay must be between 0 and 1e6 s");
   }
   {
-    std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
-    auto mine = [&](BehaviourInstance* i) {
-      if (i == nullptr) return false;
-      auto it = rt_->by_id_.find(i->id());
-      return it != rt_->by_id_.end() && it->second == i;
-    };
+    // An instance belongs to the network whose runtime made it; instances
+    // are never removed, so that is the same as finding it under its id (and
+    // needs no lock: an instance's runtime never changes).
+    auto mine = [&](BehaviourInstance* i) { return i != nullptr && &i->rt_ == rt_.get(); };
     for (auto* s : rule.sources) {
       if (!mine(s))
         throw ConfigError("temporal rule '" + rule.description +
@@ -595,7 +625,8 @@ void Network::addRule(TemporalRule rule) {
   auto state = std::make_shared<detail::RuleState>(*rt_, std::move(rule));
   const auto& sources = state->rule().sources;
   for (size_t i = 0; i < sources.size(); ++i) {
-    sources[i]->status_.addWatcher(std::make_shared<detail::RuleWatcher>(state, i));
+    // Shares the state's ownership: no allocation per watcher.
+    sources[i]->status_.addWatcher(std::shared_ptr<Watcher>(state, &state->watcher(i)));
   }
   std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
   rt_->rules_.push_back(std::move(state));

@@ -26,6 +26,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <map>
@@ -33,13 +34,114 @@
 #include <mutex>
 #include <queue>
 #include <shared_mutex>
+#include <string_view>
 #include <thread>
+#include <unordered_map>
 #include <vector>
 
 #include "sstar_core/network.h"
 
 namespace sstar {
 namespace detail {
+
+/// A hash table of values that carry their own name (an instance's id, a
+/// representation's name), for the network's lookups by name. Open
+/// addressing with the hash kept in the slot: a lookup touches one slot and,
+/// on a hash match, the value; std::unordered_map's chained nodes cost three
+/// or four cache misses per lookup once a compiled mission has a million
+/// instances. `NameOf(value)` gives the name, which must not change.
+template <class V, class NameOf>
+class NameTable {
+ public:
+  /// The value named `name`, or null.
+  V* find(std::string_view name) {
+    if (size_ == 0) return nullptr;
+    const uint64_t h = hash(name);
+    for (size_t i = h & mask_;; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (!s.used) return nullptr;
+      if (s.hash == h && NameOf()(s.value) == name) return &s.value;
+    }
+  }
+  const V* find(std::string_view name) const { return const_cast<NameTable*>(this)->find(name); }
+  /// Adds `v` unless a value of the same name is there; whether it was added.
+  bool insert(V v) {
+    if (2 * (size_ + 1) > slots_.size()) grow(2 * (size_ + 1));
+    const std::string_view name = NameOf()(v);
+    const uint64_t h = hash(name);
+    size_t i = h & mask_;
+    for (; slots_[i].used; i = (i + 1) & mask_) {
+      if (slots_[i].hash == h && NameOf()(slots_[i].value) == name) return false;
+    }
+    slots_[i] = Slot{h, true, std::move(v)};
+    ++size_;
+    return true;
+  }
+  /// Removes the value named `name`, if any.
+  void erase(std::string_view name) {
+    if (size_ == 0) return;
+    const uint64_t h = hash(name);
+    size_t i = h & mask_;
+    for (;; i = (i + 1) & mask_) {
+      if (!slots_[i].used) return;
+      if (slots_[i].hash == h && NameOf()(slots_[i].value) == name) break;
+    }
+    // Backward-shift deletion: later members of the run move up, so that no
+    // lookup stops early at the hole.
+    for (size_t j = (i + 1) & mask_; slots_[j].used; j = (j + 1) & mask_) {
+      const size_t home = slots_[j].hash & mask_;
+      if (((j - home) & mask_) >= ((j - i) & mask_)) {
+        slots_[i] = std::move(slots_[j]);
+        i = j;
+      }
+    }
+    slots_[i] = Slot{};
+    --size_;
+  }
+  /// Room for `n` values in all without growing.
+  void reserve(size_t n) {
+    if (2 * n > slots_.size()) grow(2 * n);
+  }
+  size_t size() const { return size_; }
+  template <class F>
+  void forEach(F&& f) const {
+    for (const Slot& s : slots_) {
+      if (s.used) f(s.value);
+    }
+  }
+
+ private:
+  struct Slot {
+    uint64_t hash = 0;
+    bool used = false;
+    V value{};
+  };
+  static uint64_t hash(std::string_view s) {
+    uint64_t h = std::hash<std::string_view>()(s);
+    // The slot is picked by the low bits: mix the high ones in.
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    return h;
+  }
+  void grow(size_t at_least) {
+    size_t n = 16;
+    while (n < at_least) n *= 2;
+    std::vector<Slot> old = std::move(slots_);
+    slots_.clear();
+    slots_.resize(n);
+    mask_ = n - 1;
+    for (Slot& o : old) {
+      if (!o.used) continue;
+      size_t i = o.hash & mask_;
+      while (slots_[i].used) i = (i + 1) & mask_;
+      slots_[i] = std::move(o);
+    }
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  size_t size_ = 0;
+};
 
 /// Wakes waitIdle() callers; cheap when nobody waits.
 class IdleMonitor {
@@ -155,12 +257,35 @@ class Daemon final : public Watcher {
   std::shared_ptr<DaemonGate> gate_;
 };
 
-/// The state of one temporal rule (its join) and its watchers on the sources.
+class RuleState;
+
+/// A rule's watcher on the status of one of its sources. It lives inside
+/// its RuleState; the source holds it through a shared_ptr that shares the
+/// state's ownership, so the state lives as long as any source may notify.
+class RuleWatcher final : public Watcher {
+ public:
+  RuleWatcher(RuleState* rule, size_t index) : rule_(rule), index_(index) {}
+  void onChange(const ChangeEvent& ev) override;
+
+ private:
+  friend class RuleState;
+  RuleState* rule_;
+  size_t index_;
+  bool seen_ = false;  // guarded by the rule's lock: the event since it last fired
+};
+
+/// The state of one temporal rule (its join) and its watchers on the sources,
+/// in one allocation with them (a mission has millions of rules).
 class RuleState {
  public:
   RuleState(Runtime& rt, TemporalRule rule);
+  ~RuleState();
+  RuleState(const RuleState&) = delete;
+  RuleState& operator=(const RuleState&) = delete;
   void onSourceEvent(size_t index, const StatusTransition& tr, Time t);
   const TemporalRule& rule() const { return rule_; }
+  /// The watcher on source i (its address does not change).
+  RuleWatcher& watcher(size_t i) { return watchers_[i]; }
 
  private:
   void fire(Time t);
@@ -168,19 +293,13 @@ class RuleState {
   Runtime& rt_;
   TemporalRule rule_;
   std::mutex lock_;
-  std::vector<bool> seen_;
+  // One watcher per source, never moved: in place for the usual one or two
+  // sources, else in `more_`.
+  static constexpr size_t kInline = 2;
+  alignas(RuleWatcher) unsigned char inline_[kInline * sizeof(RuleWatcher)];
+  std::unique_ptr<unsigned char[]> more_;
+  RuleWatcher* watchers_ = nullptr;
   size_t count_ = 0;
-};
-
-class RuleWatcher final : public Watcher {
- public:
-  RuleWatcher(std::shared_ptr<RuleState> rule, size_t index)
-      : rule_(std::move(rule)), index_(index) {}
-  void onChange(const ChangeEvent& ev) override;
-
- private:
-  std::shared_ptr<RuleState> rule_;
-  size_t index_;
 };
 
 /// Everything a network's instances share.
@@ -215,9 +334,22 @@ class Runtime {
 
   // Structure; guarded by structure_lock_ (never held while taking another lock).
   mutable std::shared_mutex structure_lock_;
-  std::map<std::string, std::shared_ptr<Representation>, std::less<>> reps_;
+  // Hashed: a compiled mission adds a million instances and number
+  // representations, and an ordered map's string compares dominated building
+  // it. representations() sorts by name, which is the order it has always had.
+  // Keys view the name the value owns (a representation's name, an
+  // instance's id), which lives as long as the entry.
+  struct RepName {
+    std::string_view operator()(const std::shared_ptr<Representation>& r) const {
+      return r->name();
+    }
+  };
+  struct InstanceId {
+    std::string_view operator()(const BehaviourInstance* i) const;
+  };
+  NameTable<std::shared_ptr<Representation>, RepName> reps_;
   std::deque<std::unique_ptr<BehaviourInstance>> instances_;
-  std::map<std::string, BehaviourInstance*, std::less<>> by_id_;
+  NameTable<BehaviourInstance*, InstanceId> by_id_;
   std::map<std::string, std::vector<BehaviourInstance*>, std::less<>> by_type_;
   std::map<std::string, uint64_t, std::less<>> type_counter_;
   std::vector<std::shared_ptr<RuleState>> rules_;

@@ -7,13 +7,27 @@
 //   - network construction (planNetwork + instantiate into an sstar_core
 //     network), in occurrences/s;
 //   - memory: graph bytes per IR node (Graph::memoryBytes) and the peak RSS
-//     growth per occurrence while compiling (/proc/self/status VmHWM after
-//     resetting it through /proc/self/clear_refs);
-//   - time per occurrence, 1M against 1k (linear scaling).
-// Each figure is the best of several repetitions (fewer for the big sizes),
-// which keeps the machine's noise out of the comparison. Targets are printed
-// with PASS/FAIL; the exit status is 0 either way (a noisy VM must not break
-// make bench), so read the table.
+//     growth per occurrence of the first compile of each size
+//     (/proc/self/status VmHWM after resetting it through /proc/self/clear_refs);
+//   - time per occurrence, 1M against 1k (linear scaling);
+//   - the machine's first-touch memory bandwidth (see below).
+//
+// Cold and warm. On a VM where the kernel hands out fresh pages slowly (a
+// page fault costs microseconds), the first compile of a big mission is
+// dominated by faulting in memory, not by the compiler. The harness models a
+// long-running executive that compiles missions repeatedly: it keeps freed
+// memory in the process (mallopt: no mmap for big blocks, no trimming of the
+// heap), so later repetitions reuse pages the process already has. Every
+// figure is reported twice: cold, the first compile (or build) of each size,
+// which has to fault in whatever the earlier, smaller sizes did not leave
+// behind; and warm, the best of the repetitions. A mission of 100
+// occurrences is compiled and built once before anything is measured, so that
+// the first use of the code itself is in neither. The targets are judged on
+// the warm figures, and the cold ones are printed next to them with their own
+// verdict. The exit status is 0 either way (a noisy VM must not break make
+// bench), so read the table.
+#include <malloc.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -21,6 +35,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -141,14 +156,43 @@ void resetPeak() {
   out << "5";
 }
 
+/// Fresh anonymous memory touched once per 4 KiB page, in GB/s: what a
+/// first allocation of that size costs here before the program writes a byte.
+double firstTouchGBs() {
+  const size_t bytes = size_t{256} << 20;
+  double best = 0;
+  for (int r = 0; r < 2; ++r) {
+    auto t0 = Clock::now();
+    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) return 0;
+    auto* c = static_cast<volatile char*>(p);
+    for (size_t i = 0; i < bytes; i += 4096) c[i] = 1;
+    best = std::max(best, bytes / secondsSince(t0) / 1e9);
+    munmap(p, bytes);
+  }
+  return best;
+}
+
+/// A cold (first) and a warm (best) time of one measurement.
+struct Timing {
+  double cold = 0, warm = 1e30;
+  void add(double s, bool first) {
+    if (first) cold = s;
+    warm = std::min(warm, s);
+  }
+};
+
 struct Row {
   size_t occurrences = 0;
   double mb = 0;
-  double scan_mbs = 0, compile_mbs = 0, build_occ_s = 0;
-  double compile_s = 0, build_s = 0;
+  double scan_mbs = 0;
+  Timing compile, build;
   double lex_ms = 0, parse_ms = 0, elaborate_ms = 0, plan_ms = 0, instantiate_ms = 0;
   size_t nodes = 0, instances = 0, rules = 0;
   double bytes_per_node = 0, peak_per_occurrence = 0;
+  int reps = 0;
+  double compileMBs(bool warm) const { return mb / (warm ? compile.warm : compile.cold); }
+  double buildOccs(bool warm) const { return occurrences / (warm ? build.warm : build.cold); }
 };
 
 Row measure(World& world, size_t occurrences) {
@@ -156,7 +200,10 @@ Row measure(World& world, size_t occurrences) {
   row.occurrences = occurrences;
   std::string text = generate(occurrences);
   row.mb = text.size() / 1e6;
-  int reps = occurrences >= 1000000 ? 2 : occurrences >= 100000 ? 3 : 10;
+  // The big sizes need two repetitions before one runs on memory the process
+  // already has (the one before is kept while the next is made).
+  int reps = occurrences >= 1000000 ? 4 : occurrences >= 100000 ? 5 : 10;
+  row.reps = reps;
 
   // Baseline: a raw scan of the same bytes.
   double best = 1e30;
@@ -176,7 +223,6 @@ Row measure(World& world, size_t occurrences) {
   row.scan_mbs = row.mb / best;
 
   // Parse + check + IR.
-  best = 1e30;
   CompileResult kept;
   for (int r = 0; r < reps; ++r) {
     SourceFile source("bench.sstar", text);
@@ -192,23 +238,20 @@ Row measure(World& world, size_t occurrences) {
                    diags.rendered().substr(0, 2000).c_str());
       std::exit(1);
     }
-    if (s < best) {
-      best = s;
-      row.peak_per_occurrence = (peak - before) * 1024.0 / occurrences;
+    if (r == 0) row.peak_per_occurrence = (peak - before) * 1024.0 / occurrences;
+    if (s < row.compile.warm) {
       row.lex_ms = c.stats.lex_ms;
       row.parse_ms = c.stats.parse_ms;
       row.elaborate_ms = c.stats.elaborate_ms;
     }
+    row.compile.add(s, r == 0);
     if (r + 1 == reps) kept = std::move(c);
   }
-  row.compile_s = best;
-  row.compile_mbs = row.mb / best;
   row.nodes = kept.graph.nodes().size();
   row.bytes_per_node = static_cast<double>(kept.graph.memoryBytes()) / row.nodes;
 
   // Network construction: plan, then instances and rules in a real network.
-  best = 1e30;
-  for (int r = 0; r < std::max(1, reps / 2); ++r) {
+  for (int r = 0; r < reps; ++r) {
     sstar::NetworkOptions o;
     o.clock = std::make_shared<sstar::ManualClock>();
     o.registry = &world.registry;
@@ -222,64 +265,110 @@ Row measure(World& world, size_t occurrences) {
     double planned = secondsSince(t0);
     instantiate(plan, *net);
     double s = secondsSince(t0);
-    if (s < best) {
-      best = s;
+    if (s < row.build.warm) {
       row.plan_ms = planned * 1e3;
       row.instantiate_ms = (s - planned) * 1e3;
       row.instances = plan.instances.size();
       row.rules = plan.rules.size();
     }
+    row.build.add(s, r == 0);
   }
-  row.build_s = best;
-  row.build_occ_s = occurrences / best;
   if (found == 0) std::exit(1);  // keeps the scan from being optimised away
   return row;
 }
 
 const char* verdict(bool ok) { return ok ? "PASS" : "FAIL"; }
 
+/// The figures the targets are judged on, warm or cold.
+struct Summary {
+  double min_mbs = 1e30, min_occ = 1e30, compile_ratio = 0, build_ratio = 0;
+  bool mbs_ok() const { return min_mbs >= 50; }
+  bool occ_ok() const { return min_occ >= 500000; }
+  bool linear_ok() const { return compile_ratio <= 2 && build_ratio <= 2; }
+};
+Summary summarise(const std::vector<Row>& rows, bool warm) {
+  Summary s;
+  for (const Row& r : rows) {
+    s.min_mbs = std::min(s.min_mbs, r.compileMBs(warm));
+    s.min_occ = std::min(s.min_occ, r.buildOccs(warm));
+  }
+  const Row& small = rows.front();
+  const Row& big = rows.back();
+  auto perOccurrence = [&](const Row& r, const Timing& t) {
+    return (warm ? t.warm : t.cold) / r.occurrences;
+  };
+  s.compile_ratio = perOccurrence(big, big.compile) / perOccurrence(small, small.compile);
+  s.build_ratio = perOccurrence(big, big.build) / perOccurrence(small, small.build);
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   size_t largest = 1000000;
   if (argc > 1) largest = std::strtoul(argv[1], nullptr, 10);
+  // Measured before the heap is set up to keep its pages (see the top).
+  const double touch_gbs = firstTouchGBs();
+  // A long-running executive keeps its heap between missions: big blocks come
+  // from the heap instead of fresh mmaps, and freed memory is not trimmed.
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
   World world;
+  // One small mission compiled and built first, untimed: the first use of
+  // the code (its pages, lazy symbol binding) is not what "cold" is about.
+  measure(world, 100);
   std::vector<Row> rows;
   for (size_t n = 1000; n <= largest; n *= 10) rows.push_back(measure(world, n));
 
-  std::printf("\nsstar_mission compiler benchmark (best of repetitions; one core)\n");
-  std::printf("%10s %8s %10s %10s %12s %9s %9s %9s %10s %12s\n", "occurr.", "MB", "scan MB/s",
-              "IR MB/s", "net occ/s", "IR nodes", "inst.", "rules", "B/IR node", "peak B/occ");
+  std::printf("\nsstar_mission compiler benchmark (one core)\n");
+  std::printf("machine: first touch of fresh memory %.2f GB/s (%.1f us per 4 KiB page)\n",
+              touch_gbs, touch_gbs > 0 ? 4096 / (touch_gbs * 1e3) : 0.0);
+  std::printf(
+      "cold = first compile/build of each size; warm = best of the repetitions, the heap\n"
+      "kept between them as in a long-running executive\n\n");
+  std::printf("%10s %8s %10s %11s %11s %12s %12s %5s\n", "occurr.", "MB", "scan MB/s", "IR MB/s",
+              "IR MB/s", "net occ/s", "net occ/s", "reps");
+  std::printf("%10s %8s %10s %11s %11s %12s %12s %5s\n", "", "", "", "warm", "cold", "warm", "cold",
+              "");
   for (const Row& r : rows) {
-    std::printf("%10zu %8.2f %10.0f %10.1f %12.0f %9zu %9zu %9zu %10.0f %12.0f\n", r.occurrences,
-                r.mb, r.scan_mbs, r.compile_mbs, r.build_occ_s, r.nodes, r.instances, r.rules,
-                r.bytes_per_node, r.peak_per_occurrence);
+    std::printf("%10zu %8.2f %10.0f %11.1f %11.1f %12.0f %12.0f %5d\n", r.occurrences, r.mb,
+                r.scan_mbs, r.compileMBs(true), r.compileMBs(false), r.buildOccs(true),
+                r.buildOccs(false), r.reps);
   }
-  std::printf("\nwhere the time goes (ms): lex, parse, check+IR | plan, instantiate\n");
+  std::printf("\n%10s %9s %9s %9s %10s %12s\n", "occurr.", "IR nodes", "inst.", "rules",
+              "B/IR node", "peak B/occ");
   for (const Row& r : rows) {
-    std::printf("%10zu %9.1f %9.1f %9.1f | %9.1f %9.1f\n", r.occurrences, r.lex_ms, r.parse_ms,
+    std::printf("%10zu %9zu %9zu %9zu %10.0f %12.0f\n", r.occurrences, r.nodes, r.instances,
+                r.rules, r.bytes_per_node, r.peak_per_occurrence);
+  }
+  std::printf("(peak B/occ: resident memory growth while compiling, first compile of the size)\n");
+  std::printf("\nwhere the time goes, warm (ms): lex+parse, check+IR | plan, instantiate\n");
+  for (const Row& r : rows) {
+    std::printf("%10zu %9.1f %9.1f | %9.1f %9.1f\n", r.occurrences, r.lex_ms + r.parse_ms,
                 r.elaborate_ms, r.plan_ms, r.instantiate_ms);
   }
+
+  double max_node = 0;
+  for (const Row& r : rows) max_node = std::max(max_node, r.bytes_per_node);
+  const Summary warm = summarise(rows, true);
+  const Summary cold = summarise(rows, false);
   const Row& small = rows.front();
   const Row& big = rows.back();
-  double min_mbs = 1e30, min_occ = 1e30, max_node = 0;
-  for (const Row& r : rows) {
-    min_mbs = std::min(min_mbs, r.compile_mbs);
-    min_occ = std::min(min_occ, r.build_occ_s);
-    max_node = std::max(max_node, r.bytes_per_node);
-  }
-  double per_small = small.compile_s / small.occurrences;
-  double per_big = big.compile_s / big.occurrences;
-  double build_small = small.build_s / small.occurrences;
-  double build_big = big.build_s / big.occurrences;
-  std::printf("\ntargets (issue 3), the scan is the limit measured in the same run:\n");
-  std::printf("  parse+check+IR >= 50 MB/s:           slowest %.1f MB/s (scan %.0f MB/s)  %s\n",
-              min_mbs, big.scan_mbs, verdict(min_mbs >= 50));
-  std::printf("  network construction >= 500k occ/s:  slowest %.0f occ/s  %s\n", min_occ,
-              verdict(min_occ >= 500000));
-  std::printf("  time per occurrence, %zu vs %zu, within 2x:  compile %.2fx, network %.2fx  %s\n",
-              big.occurrences, small.occurrences, per_big / per_small, build_big / build_small,
-              verdict(per_big / per_small <= 2 && build_big / build_small <= 2));
+  std::printf(
+      "\ntargets (issue 3), judged warm; cold in brackets with its own verdict; the scan\n"
+      "is the limit measured in the same run:\n");
+  std::printf(
+      "  parse+check+IR >= 50 MB/s:           slowest %.1f MB/s (cold %.1f) "
+      "(scan %.0f MB/s)  %s (cold %s)\n",
+      warm.min_mbs, cold.min_mbs, big.scan_mbs, verdict(warm.mbs_ok()), verdict(cold.mbs_ok()));
+  std::printf(
+      "  network construction >= 500k occ/s:  slowest %.0f occ/s (cold %.0f)  %s (cold %s)\n",
+      warm.min_occ, cold.min_occ, verdict(warm.occ_ok()), verdict(cold.occ_ok()));
+  std::printf(
+      "  time per occurrence, %zu vs %zu, within 2x:  compile %.2fx, network %.2fx "
+      "(cold %.2fx, %.2fx)  %s (cold %s)\n",
+      big.occurrences, small.occurrences, warm.compile_ratio, warm.build_ratio, cold.compile_ratio,
+      cold.build_ratio, verdict(warm.linear_ok()), verdict(cold.linear_ok()));
   std::printf("  <= 1 KiB per IR node:                largest %.0f B  %s\n", max_node,
               verdict(max_node <= 1024));
   return 0;

@@ -6,6 +6,10 @@
 //  - the token stream ends with exactly one EndOfFile; token spans are in
 //    order, non-overlapping and inside the text;
 //  - every diagnostic points inside the text (or at its end) and renders;
+//  - parsing as the compiler does, pulling tokens from the lexer, reports
+//    exactly what lexing the whole text first and then parsing reports, and
+//    in the same order (with a small error limit, so that the limit's
+//    bookkeeping is exercised too);
 //  - a mission that compiles has unique instance ids, every edge joins two
 //    nodes of the graph and is listed in both nodes' links, and its plan
 //    names only instances it creates.
@@ -68,6 +72,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     prev_end = t.span.end;
   }
 
+  for (size_t max_errors : {size_t{3}, size_t{100}}) {
+    Diagnostics first(src, max_errors), streamed(src, max_errors);
+    std::vector<Token> all = lex(src, first, limits);
+    (void)parse(all, first);
+    size_t count = 0;
+    (void)parse(src, streamed, limits, ParserLimits{}, &count);
+    if (count != all.size() || first.errorCount() != streamed.errorCount() ||
+        first.rendered() != streamed.rendered())
+      std::abort();
+  }
+
   Diagnostics full(src);
   CompileOptions options;
   options.lexer = limits;
@@ -89,8 +104,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (uint32_t e = 0; e < g.edges().size(); ++e) {
     const ir::Edge& edge = g.edges()[e];
     if (edge.from >= g.nodes().size() || edge.to >= g.nodes().size()) std::abort();
-    const auto& out = g.node(edge.from).out;
-    const auto& in = g.node(edge.to).in;
+    const ir::EdgeRange out = g.out(edge.from);
+    const ir::EdgeRange in = g.in(edge.to);
     if (std::find(out.begin(), out.end(), e) == out.end()) std::abort();
     if (std::find(in.begin(), in.end(), e) == in.end()) std::abort();
   }
@@ -108,8 +123,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     for (const auto& rule : plan.rules) {
       for (const auto* list : {&rule.sources, &rule.targets, &rule.unless_activated}) {
-        for (const auto& id : *list) {
-          if (!made.count(id)) std::abort();
+        for (uint32_t k : *list) {
+          if (k >= plan.instances.size()) std::abort();
         }
       }
       if (rule.sources.empty() || rule.targets.empty()) std::abort();

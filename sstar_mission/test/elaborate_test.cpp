@@ -84,26 +84,27 @@ TEST(Elaborate, Figure9Graph) {
   ASSERT_NE(b12, nullptr);
   EXPECT_TRUE(b12->ensure);
   bool starts_with = false, ends_with = false;
-  for (uint32_t e : b12->in) {
+  for (uint32_t e : g.in(b12->index)) {
     if (g.edges()[e].relation == ir::Relation::StartsWith && g.edges()[e].from == w1->begin)
       starts_with = true;
   }
-  for (uint32_t e : b12->out) {
+  for (uint32_t e : g.out(b12->index)) {
     if (g.edges()[e].relation == ir::Relation::EndsWith && g.edges()[e].to == w1->finish)
       ends_with = true;
   }
   EXPECT_TRUE(starts_with);
   EXPECT_TRUE(ends_with);
   // Box 2b: the prohibited behaviours; box 3: the predicate tree.
-  ASSERT_EQ(w1->prohibited.size(), 2u);
-  EXPECT_EQ(w1->prohibited[0].behaviour, "B14");
-  ASSERT_TRUE(w1->predicate);
-  EXPECT_EQ(ir::exprText(*w1->predicate), "R1 > V1 && R2 < V2 && R3 >= R4");
+  const ir::EnsureClause& clause = w1->ensureClause();
+  ASSERT_EQ(clause.prohibited.size(), 2u);
+  EXPECT_EQ(clause.prohibited[0].behaviour, "B14");
+  ASSERT_TRUE(clause.predicate);
+  EXPECT_EQ(ir::exprText(*clause.predicate), "R1 > V1 && R2 < V2 && R3 >= R4");
   // The list [B2, B3, B4): B2 => B3, B2 => B4.
   const ir::Node* b2 = c.node("W1/P1/B2");
   ASSERT_NE(b2, nullptr);
   size_t sw = 0;
-  for (uint32_t e : b2->out) sw += g.edges()[e].relation == ir::Relation::StartsWith;
+  for (uint32_t e : g.out(b2->index)) sw += g.edges()[e].relation == ir::Relation::StartsWith;
   EXPECT_EQ(sw, 2u);
 }
 
@@ -148,7 +149,7 @@ TEST(Elaborate, PanoramaMissionNamesAndRedefinition) {
   ASSERT_EQ(turn->arguments.size(), 1u);
   EXPECT_NEAR(turn->arguments[0].value, 0.785398163, 1e-6);
   // ensure (speed==0) on both W1 blocks.
-  EXPECT_EQ(c.node("THE_MISSION/W1_2")->predicate_text, "speed==0");
+  EXPECT_EQ(c.node("THE_MISSION/W1_2")->ensureClause().predicate_text, "speed==0");
 }
 
 TEST(Elaborate, ThesisNumbersAndSymbols) {
@@ -160,7 +161,7 @@ TEST(Elaborate, ThesisNumbersAndSymbols) {
   EXPECT_NEAR(msd->arguments[0].value, 0.10, 1e-9);  // 10.0 in the manifest's cm
   Compiled b(readFile(missionPath("ensure_5_5_5_predicate.sstar")), thesis());
   ASSERT_TRUE(b.result.ok) << b.diags.rendered();
-  const ir::Expr& p = *b.node("W1")->predicate;
+  const ir::Expr& p = *b.node("W1")->ensureClause().predicate;
   ASSERT_EQ(p.op, ir::Expr::Op::Ge);
   EXPECT_EQ(p.children[0].representation, "ProximitySensor");
   EXPECT_EQ(p.children[0].field, "min_range");
@@ -256,7 +257,7 @@ TEST(Elaborate, EnsureClauseChecks) {
   EXPECT_TRUE(e.has("is not a condition")) << e.diags.rendered();
   Compiled f("start while W { B1() } ensure (0.25 R1 >= 2) end", cat);
   ASSERT_TRUE(f.result.ok) << f.diags.rendered();
-  EXPECT_DOUBLE_EQ(f.node("W")->period, 0.25);
+  EXPECT_DOUBLE_EQ(f.node("W")->ensureClause().period, 0.25);
   Compiled g("start while W { B1() } ensure (!B3(1)) end", cat);
   EXPECT_TRUE(g.has("warning: arguments of a prohibited behaviour are ignored")) << g.diags.rendered();
 }

@@ -134,13 +134,14 @@ Graph figure9() {
     link(g, b, Relation::EndsWith, w1);
   }
   chain(g, w1, {b7, p1, b8, p2, b11});
-  Node& w = g.node(w1);
-  w.prohibited = {{"B14", "!B14()", {}}, {"B15", "!B15()", {}}};
-  w.predicate =
+  EnsureClause clause;
+  clause.prohibited = {{"B14", "!B14()", {}}, {"B15", "!B15()", {}}};
+  clause.predicate =
       op(Expr::Op::And, {op(Expr::Op::And, {op(Expr::Op::Gt, {field("R1"), field("V1")}),
                                             op(Expr::Op::Lt, {field("R2"), field("V2")})}),
                          op(Expr::Op::Ge, {field("R3"), field("R4")})});
-  w.predicate_text = "R1>V1 && R2<V2 && R3>=R4";
+  clause.predicate_text = "R1>V1 && R2<V2 && R3>=R4";
+  g.node(w1).ensure_clause = std::make_shared<const EnsureClause>(std::move(clause));
   Node e;
   e.kind = NodeKind::End;
   g.end = g.add(e);
@@ -342,15 +343,15 @@ TEST(IrGraph, AddSetsIndexAndLinkIsDoublyLinked) {
   const uint32_t e2 = link(g, b, Relation::EndsWith, c);
   EXPECT_EQ(e0, 0u);
   EXPECT_EQ(e2, 2u);
-  EXPECT_EQ(g.node(a).out, (std::vector<uint32_t>{e0, e1}));
-  EXPECT_TRUE(g.node(a).in.empty());
-  EXPECT_EQ(g.node(b).in, (std::vector<uint32_t>{e0}));
-  EXPECT_EQ(g.node(b).out, (std::vector<uint32_t>{e2}));
-  EXPECT_EQ(g.node(c).in, (std::vector<uint32_t>{e1, e2}));
+  EXPECT_EQ(g.out(a).toVector(), (std::vector<uint32_t>{e0, e1}));
+  EXPECT_TRUE(g.in(a).empty());
+  EXPECT_EQ(g.in(b).toVector(), (std::vector<uint32_t>{e0}));
+  EXPECT_EQ(g.out(b).toVector(), (std::vector<uint32_t>{e2}));
+  EXPECT_EQ(g.in(c).toVector(), (std::vector<uint32_t>{e1, e2}));
   // Every link is consistent both ways.
   for (const Node& n : g.nodes()) {
-    for (uint32_t e : n.out) EXPECT_EQ(g.edges()[e].from, n.index);
-    for (uint32_t e : n.in) EXPECT_EQ(g.edges()[e].to, n.index);
+    for (uint32_t e : g.out(n.index)) EXPECT_EQ(g.edges()[e].from, n.index);
+    for (uint32_t e : g.in(n.index)) EXPECT_EQ(g.edges()[e].to, n.index);
   }
 }
 
@@ -362,7 +363,7 @@ TEST(IrGraph, LinkToMissingNodeThrowsAndLeavesGraphUnchanged) {
   e.to = 7;
   EXPECT_THROW(g.link(e), std::out_of_range);
   EXPECT_TRUE(g.edges().empty());
-  EXPECT_TRUE(g.node(a).out.empty());
+  EXPECT_TRUE(g.out(a).empty());
 }
 
 TEST(IrGraph, FindByInstanceId) {
@@ -558,7 +559,7 @@ TEST(IrJson, SmallGraphExactly) {
   a.value = 0.1;
   a.text = "10cm";
   a.span = {19, 23};
-  b.arguments.push_back(a);
+  b.arguments = {a};
   const NodeId bi = g.add(b);
   Node e;
   e.kind = NodeKind::End;
@@ -651,7 +652,9 @@ TEST(IrJson, NumbersRoundTrip) {
   Graph g;
   Node w;
   w.kind = NodeKind::While;
-  w.period = 0.1 + 0.2;  // not representable shortly: needs 17 digits
+  EnsureClause clause;
+  clause.period = 0.1 + 0.2;  // not representable shortly: needs 17 digits
+  w.ensure_clause = std::make_shared<const EnsureClause>(clause);
   g.add(w);
   g.assignIds();
   const std::string out = json(g);
@@ -750,8 +753,10 @@ TEST(IrDot, AwkwardLabelsParseWithGraphviz) {
   Graph g;
   g.source_name = "x\"y\\z\n";
   const NodeId w = addGroup(g, NodeKind::While, "w\"\\{}", kNoNode);
-  g.node(w).predicate_text = "a > \"b\" \\";
-  g.node(w).prohibited = {{"B\xff", "!B()", {}}};
+  EnsureClause clause;
+  clause.predicate_text = "a > \"b\" \\";
+  clause.prohibited = {{"B\xff", "!B()", {}}};
+  g.node(w).ensure_clause = std::make_shared<const EnsureClause>(std::move(clause));
   const NodeId b = behaviour(g, "caf\xc3\xa9 \xc3 \x01", w);
   chain(g, w, {b});
   g.assignIds();

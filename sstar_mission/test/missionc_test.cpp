@@ -560,21 +560,22 @@ TEST(NetDot, InhibitionsStatusAndRules) {
   plan.instances[3].incompatible_instances = {"idle"};
   plan.mission_start = "start";
   plan.mission_end = "end";
+  // Rules name instances by index: 0 start, 1 m, 2 idle, 3 W, 4 W/cancel, 5 end.
   PlanRule r1;
-  r1.sources = {"start"};
-  r1.targets = {"m"};
+  r1.sources = {0};
+  r1.targets = {1};
   r1.description = "start ; m";
   PlanRule r2;
-  r2.sources = {"m"};
+  r2.sources = {1};
   r2.event = sstar::RuleEvent::Ended;
   r2.action = sstar::RuleAction::Stop;
-  r2.targets = {"idle"};
+  r2.targets = {2};
   r2.delay = 2;
   PlanRule r3;
-  r3.sources = {"m", "idle"};
+  r3.sources = {1, 2};
   r3.action = sstar::RuleAction::Violation;
   r3.guard = sstar::RuleGuard::NotEnded;
-  r3.targets = {"end"};
+  r3.targets = {5};
   plan.rules = {r1, r2, r3};
   std::ostringstream os;
   writeNetworkDot(os, plan, c);
@@ -604,8 +605,8 @@ TEST(NetDot, EscapesLabelsAndSurvivesDanglingNames) {
   NetworkPlan plan;
   plan.instances = {instance("a\"b\\c\nd", "Odd\x01Type\xff")};
   PlanRule r;
-  r.sources = {"nobody"};
-  r.targets = {"a\"b\\c\nd"};
+  r.sources = {7};  // no instance 7
+  r.targets = {0};
   plan.rules = {r};
   std::ostringstream os;
   writeNetworkDot(os, plan, c);

@@ -109,6 +109,9 @@ class Network {
 
   /// Adds a temporal rule; throws ConfigError for an empty or foreign source/target.
   void addRule(TemporalRule rule);
+  /// Room for this many more instances and rules: a hint for building a big
+  /// network (a compiled mission), which then grows its tables once.
+  void reserve(size_t instances, size_t rules);
 
   // --- control (thread-safe) ----------------------------------------------
   /// Arms every reactive instance that is dormant.

@@ -2,20 +2,90 @@
 // Names are still unresolved here: which words are behaviours,
 // representations or symbols is decided by the elaborator (elaborate.h),
 // which checks the tree against the catalog and builds the intermediate graph.
+//
+// The nodes of one mission live in its Arena: a big mission has millions of
+// them, and allocating and freeing each on its own cost more than parsing.
+// They are plain data that view the SourceFile's text (names, units, fields)
+// and point into the arena (lists, children), so the source must outlive the
+// tree, and a tree is freed a few chunks at a time. Mission owns its arena;
+// copies of a Mission share it.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "sstar_mission/source.h"
 
 namespace sstar::mission::ast {
 
+/// Storage for the nodes of one tree: bump allocation in chunks, freed all
+/// at once. Only trivially destructible types go in it.
+class Arena {
+ public:
+  Arena() = default;
+  Arena(const Arena&) = delete;
+  Arena& operator=(const Arena&) = delete;
+
+  template <class T, class... A>
+  T* make(A&&... args) {
+    static_assert(std::is_trivially_destructible_v<T>, "arena objects are never destroyed");
+    return new (allocate(sizeof(T), alignof(T))) T{std::forward<A>(args)...};
+  }
+  /// A copy of `n` objects in the arena.
+  template <class T>
+  T* copy(const T* from, size_t n) {
+    static_assert(std::is_trivially_destructible_v<T>, "arena objects are never destroyed");
+    if (n == 0) return nullptr;
+    T* to = static_cast<T*>(allocate(sizeof(T) * n, alignof(T)));
+    for (size_t i = 0; i < n; ++i) new (to + i) T(from[i]);
+    return to;
+  }
+  /// Bytes taken from the system so far.
+  size_t bytes() const { return bytes_; }
+
+ private:
+  void* allocate(size_t size, size_t align) {
+    uintptr_t at = (reinterpret_cast<uintptr_t>(at_) + align - 1) & ~(uintptr_t{align} - 1);
+    if (at_ == nullptr || at + size > reinterpret_cast<uintptr_t>(end_)) return grow(size, align);
+    at_ = reinterpret_cast<char*>(at + size);
+    return reinterpret_cast<void*>(at);
+  }
+  void* grow(size_t size, size_t align);
+  std::vector<std::unique_ptr<char[]>> chunks_;
+  char* at_ = nullptr;
+  char* end_ = nullptr;
+  size_t bytes_ = 0;
+};
+
+/// A list of nodes in the arena (a view: copying it copies two words).
+template <class T>
+class List {
+ public:
+  List() = default;
+  List(T* data, size_t size) : data_(data), size_(static_cast<uint32_t>(size)) {}
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  T& operator[](size_t i) const { return data_[i]; }
+  T& front() const { return data_[0]; }
+  T& back() const { return data_[size_ - 1]; }
+  T* begin() const { return data_; }
+  T* end() const { return data_ + size_; }
+
+ private:
+  T* data_ = nullptr;
+  uint32_t size_ = 0;
+};
+
 /// A name as written: one or more words ("raise mast", "B_ MaintainSafeDistance").
 struct Name {
-  std::vector<std::string> words;
+  List<std::string_view> words;
   Span span;
   /// The words joined by one space.
   std::string text() const;
@@ -24,7 +94,7 @@ struct Name {
 /// A number with its optional unit suffix.
 struct Number {
   double value = 0;
-  std::string unit;  ///< "" = none
+  std::string_view unit;  ///< "" = none
   Span span;
   Span unit_span;
 };
@@ -36,15 +106,16 @@ struct Arg {
   Span span;
   Number number;  ///< Kind::Number
   Name name;      ///< Kind::Name: a representation, a symbol, or Rep.field
-  std::string field;  ///< Kind::Name: after a '.', e.g. "min_range" in Proximity.min_range
+  std::string_view field;  ///< Kind::Name: after a '.', e.g. "min_range" in Proximity.min_range
   Span field_span;
 };
 
 struct Call {
   Name name;
-  std::vector<Arg> args;
+  List<Arg> args;
   Span span;   ///< name to ')'
   Span close;  ///< the ')'
+  uint32_t index = 0;  ///< the call's number in the file (parse order), for the elaborator's tables
 };
 
 enum class Connector : uint8_t { StartsWith, Within, During, StartsAfter, EndsWith, EndsDuring };
@@ -53,6 +124,8 @@ const char* connectorText(Connector c);  ///< "starts with", "within", ...
 struct Sequence;
 struct PhaseDef;
 struct WhileDef;
+struct Element;
+using ElementPtr = Element*;
 
 /// An element of a sequence: a behaviour call, a use of a phase or while, a
 /// list, a binary connector, or an inline phase or while definition (which
@@ -60,26 +133,26 @@ struct WhileDef;
 struct Element {
   enum class Kind : uint8_t { Call, Use, StartList, EndList, Binary, Phase, While };
   Kind kind = Kind::Call;
-  Span span;
-  Call call;                                    ///< Call
-  Name use;                                     ///< Use (one word)
-  std::vector<std::unique_ptr<Element>> items;  ///< lists: members; Binary: {lhs, rhs}
   Connector connector = Connector::StartsWith;  ///< Binary
-  Span connector_span;                          ///< Binary
-  std::optional<Number> delay;                  ///< Binary StartsAfter: the optional time
-  std::unique_ptr<PhaseDef> phase;              ///< Phase
-  std::unique_ptr<WhileDef> while_block;        ///< While
-  Span open, close;                             ///< lists: the brackets
   /// A ';' separates it from the element before it in its sequence (the
   /// thesis's rule for top-level whiles applies only to juxtaposed ones).
   bool after_semicolon = false;
+  uint32_t index = 0;  ///< the element's number in the file (parse order)
+  Span span;
+  Call call;                                    ///< Call
+  Name use;                                     ///< Use (one word)
+  List<ElementPtr> items;                       ///< lists: members; Binary: {lhs, rhs}
+  Span connector_span;                          ///< Binary
+  std::optional<Number> delay;                  ///< Binary StartsAfter: the optional time
+  PhaseDef* phase = nullptr;                    ///< Phase
+  WhileDef* while_block = nullptr;              ///< While
+  Span open, close;                             ///< lists: the brackets
 };
-using ElementPtr = std::unique_ptr<Element>;
 
 /// Elements separated by ';' (or juxtaposed after a phase/while use or a
 /// definition, as the thesis's printed missions do).
 struct Sequence {
-  std::vector<ElementPtr> items;
+  List<ElementPtr> items;
   Span span;
 };
 
@@ -88,10 +161,13 @@ struct PhaseDef {
   Sequence body;
   Span span;  ///< 'phase' to '}'
   Span open, close;
+  uint32_t index = 0;  ///< the definition's number in the file (phases and whiles)
 };
 
 /// The predicate of an ensure clause, as an expression tree.
 struct EnsureBehaviour;
+struct Predicate;
+using PredicatePtr = Predicate*;
 struct Predicate {
   /// Behaviour exists only while parsing: the parser moves top-level
   /// behaviour conjuncts into EnsureClause::behaviours.
@@ -101,11 +177,10 @@ struct Predicate {
   Op op = Op::Eq;
   Span span;
   Span op_span;
-  std::vector<std::unique_ptr<Predicate>> children;
+  List<PredicatePtr> children;
   Arg operand;  ///< Operand: a number or a name (never Empty)
-  std::unique_ptr<EnsureBehaviour> behaviour;  ///< Behaviour (parsing only)
+  EnsureBehaviour* behaviour = nullptr;  ///< Behaviour (parsing only)
 };
-using PredicatePtr = std::unique_ptr<Predicate>;
 const char* opText(Predicate::Op op);
 
 /// `B(args)` (must run for the whole block) or `!B(args)` (must not run).
@@ -117,9 +192,9 @@ struct EnsureBehaviour {
 
 struct EnsureClause {
   std::optional<Number> period;  ///< `ensure (0.5 ...)`: seconds unless a unit says otherwise
-  std::vector<EnsureBehaviour> behaviours;
-  PredicatePtr predicate;  ///< null when the clause has no boolean part
-  Span span;               ///< 'ensure' to ')'
+  List<EnsureBehaviour> behaviours;
+  PredicatePtr predicate = nullptr;  ///< null when the clause has no boolean part
+  Span span;                         ///< 'ensure' to ')'
 };
 
 struct WhileDef {
@@ -128,13 +203,14 @@ struct WhileDef {
   EnsureClause ensure;
   Span span;  ///< 'while' to the ensure clause's ')'
   Span open, close;
+  uint32_t index = 0;  ///< the definition's number in the file (phases and whiles)
 };
 
 /// A top-level definition: before `start` (the declaration stage) or a
 /// leading definition inside it.
 struct Definition {
-  std::unique_ptr<PhaseDef> phase;  ///< one of the two is set
-  std::unique_ptr<WhileDef> while_block;
+  PhaseDef* phase = nullptr;  ///< one of the two is set
+  WhileDef* while_block = nullptr;
   const Name& name() const { return phase ? phase->name : while_block->name; }
   Span span() const { return phase ? phase->span : while_block->span; }
 };
@@ -146,6 +222,11 @@ struct Mission {
   Sequence body;
   Span start_kw, end_kw;
   bool complete = false;  ///< both `start` and `end` were found
+  /// How many calls, elements and definitions the parser numbered: the
+  /// `index` of each is below these.
+  uint32_t calls = 0, elements = 0, definitions = 0;
+  /// Where the nodes are.
+  std::shared_ptr<Arena> arena;
 };
 
 }  // namespace sstar::mission::ast

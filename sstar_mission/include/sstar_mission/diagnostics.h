@@ -33,7 +33,13 @@ class Diagnostics {
   Diagnostic& warning(Span span, std::string message);
   static void note(Diagnostic& to, Span span, std::string message);
 
+  /// Adds what `other` (of the same source, with at least this max_errors)
+  /// reported, in its order, as if it had been reported here: the stored
+  /// diagnostics with their notes, and the count of the errors past its limit.
+  void append(const Diagnostics& other);
+
   const std::vector<Diagnostic>& all() const { return items_; }
+  size_t maxErrors() const { return max_errors_; }
   size_t errorCount() const { return errors_; }
   bool hasErrors() const { return errors_ > 0; }
   const SourceFile& source() const { return source_; }

@@ -25,7 +25,10 @@
 // has, and stopping it stops everything inside and ends it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -104,9 +107,60 @@ struct Prohibition {
   Span span;
 };
 
+/// A behaviour's arguments, one per manifest parameter, in order: a view of
+/// an immutable list. Every inlined copy of one call in the source has the
+/// same arguments, so the elaborator keeps each call's list once in the
+/// graph (Graph::keepArguments, newArguments) and its nodes view it: such a view is valid
+/// as long as the graph, or a copy of it, is. A list made from a vector or
+/// an initializer list owns its elements (shared by its copies).
+class ArgumentList {
+ public:
+  ArgumentList() = default;
+  ArgumentList(std::vector<Argument> arguments);  // NOLINT: a list is its vector
+  ArgumentList(std::initializer_list<Argument> arguments)
+      : ArgumentList(std::vector<Argument>(arguments)) {}
+  /// A view of `size` arguments kept elsewhere (by a graph).
+  static ArgumentList view(const Argument* data, size_t size) {
+    ArgumentList l;
+    l.data_ = data;
+    l.size_ = static_cast<uint32_t>(size);
+    return l;
+  }
+
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const Argument& operator[](size_t i) const { return data_[i]; }
+  const Argument* begin() const { return data_; }
+  const Argument* end() const { return data_ + size_; }
+  /// The heap bytes of a list it owns, divided among the lists that share
+  /// it; 0 for a view (its graph counts it).
+  size_t ownedHeapBytes() const;
+
+ private:
+  const Argument* data_ = nullptr;
+  uint32_t size_ = 0;
+  std::shared_ptr<const std::vector<Argument>> owned_;  ///< null for a view
+};
+
+/// A While's ensure clause (5.1.6). Every inlined copy of one while block
+/// shares it, like the arguments of a call.
+struct EnsureClause {
+  double period = 0.1;  ///< seconds
+  std::optional<Expr> predicate;
+  std::vector<Prohibition> prohibited;
+  std::string predicate_text;  ///< as written
+};
+
 struct Node {
   NodeKind kind = NodeKind::Behaviour;
+  sstar::Termination termination = sstar::Termination::Terminating;  ///< Behaviour, groups
+  bool ensure = false;  ///< Behaviour: an ensure behaviour of its parent While
   NodeId index = kNoNode;
+  NodeId parent = kNoNode;  ///< enclosing Phase/While node
+  // Phase and While: the group's pseudo-nodes.
+  NodeId begin = kNoNode;   ///< its Start node
+  NodeId finish = kNoNode;  ///< its End node
+  Span span;
   /// Stable readable instance id, unique in the graph: the path of enclosing
   /// phase and while instances, e.g. "W1/P1_2/B2" (a suffix _k when a name
   /// occurs more than once in one group), "W1/start", "start". Valid as a ROS
@@ -114,34 +168,74 @@ struct Node {
   std::string id;
   std::string name;  ///< Behaviour: manifest name; Phase/While: the name ("" = anonymous group)
   std::string written;  ///< Behaviour: the name as written ("raise mast")
-  Span span;
-  NodeId parent = kNoNode;  ///< enclosing Phase/While node
-
-  // Phase and While: the group's pseudo-nodes and direct members.
-  NodeId begin = kNoNode;  ///< its Start node
-  NodeId finish = kNoNode;  ///< its End node
-  std::vector<NodeId> members;  ///< direct members, in order (ensure behaviours last)
+  /// Phase and While: direct members, in order (ensure behaviours last).
+  std::vector<NodeId> members;
 
   // Behaviour.
-  std::vector<Argument> arguments;  ///< one per manifest parameter, in order
-  sstar::Termination termination = sstar::Termination::Terminating;
+  ArgumentList arguments;
   std::optional<double> duration_estimate;  ///< seconds
-  bool ensure = false;  ///< an ensure behaviour of its parent While
 
-  // While.
-  double period = 0.1;  ///< seconds
-  std::optional<Expr> predicate;
-  std::vector<Prohibition> prohibited;
-  std::string predicate_text;  ///< as written
+  // While: the ensure clause; null reads as the default clause (period 0.1 s,
+  // no predicate, nothing prohibited).
+  std::shared_ptr<const EnsureClause> ensure_clause;
+  const EnsureClause& ensureClause() const;
+};
 
-  // Links (doubly linked graph): indices into Graph::edges.
-  std::vector<uint32_t> out, in;
+class Graph;
+
+/// The edges (indices into Graph::edges()) that leave or enter one node, in
+/// the order they were linked. A view: it walks lists threaded through the
+/// graph, so a node holds no vector of its own.
+class EdgeRange {
+ public:
+  class iterator {
+   public:
+    using iterator_category = std::forward_iterator_tag;
+    using value_type = uint32_t;
+    using difference_type = std::ptrdiff_t;
+    using pointer = const uint32_t*;
+    using reference = uint32_t;
+    iterator(const uint32_t* next, uint32_t at) : next_(next), at_(at) {}
+    uint32_t operator*() const { return at_; }
+    iterator& operator++() {
+      at_ = next_[at_];
+      return *this;
+    }
+    iterator operator++(int) {
+      iterator before = *this;
+      ++*this;
+      return before;
+    }
+    bool operator==(const iterator& o) const { return at_ == o.at_; }
+    bool operator!=(const iterator& o) const { return at_ != o.at_; }
+
+   private:
+    const uint32_t* next_;
+    uint32_t at_;
+  };
+  static constexpr uint32_t kEnd = 0xffffffffu;
+  EdgeRange(const uint32_t* next, uint32_t first) : next_(next), first_(first) {}
+  iterator begin() const { return {next_, first_}; }
+  iterator end() const { return {next_, kEnd}; }
+  bool empty() const { return first_ == kEnd; }
+  size_t size() const;
+  /// The edge indices, e.g. for comparing in tests.
+  std::vector<uint32_t> toVector() const { return {begin(), end()}; }
+
+ private:
+  const uint32_t* next_;
+  uint32_t first_;
 };
 
 class Graph {
  public:
   NodeId add(Node n);
+  /// Adds a default node (its index set) and returns it, to be filled in
+  /// place; the reference is valid until the next node is added.
+  Node& emplace();
   uint32_t link(Edge e);
+  /// Room for this many nodes and edges (the elaborator knows how many).
+  void reserve(size_t nodes, size_t edges);
 
   const std::vector<Node>& nodes() const { return nodes_; }
   std::vector<Node>& nodes() { return nodes_; }
@@ -150,6 +244,9 @@ class Graph {
   Node& node(NodeId id) { return nodes_.at(id); }
   /// The node with that instance id, or null.
   const Node* find(const std::string& id) const;
+  /// The edges whose `from` (out) or `to` (in) is node `n`, in edges() order.
+  EdgeRange out(NodeId n) const;
+  EdgeRange in(NodeId n) const;
 
   NodeId start = kNoNode;  ///< the mission's Start and End nodes
   NodeId end = kNoNode;
@@ -157,12 +254,29 @@ class Graph {
 
   /// Fills every node's id from the structure (called by the elaborator).
   void assignIds();
-  /// Approximate heap bytes held by the graph (for --stats and benchmarks).
+  /// Approximate heap bytes held by the graph (for --stats and benchmarks);
+  /// what nodes share (arguments, ensure clauses) counts once.
   size_t memoryBytes() const;
 
+  /// Keeps a call's arguments in the graph, for its nodes to view; the view
+  /// stays valid as the graph grows, and in copies of the graph.
+  ArgumentList keepArguments(std::vector<Argument>& arguments);
+  /// The same for `n` arguments made in place: fill them through `out`
+  /// before the list is given to a node.
+  ArgumentList newArguments(size_t n, Argument*& out);
+
  private:
+  struct Ends {
+    uint32_t first = EdgeRange::kEnd, last = EdgeRange::kEnd;
+  };
+  class ArgumentStore;
+  std::shared_ptr<ArgumentStore> arguments_;  ///< shared by copies of the graph
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
+  // Per node, its first and last out and in edges; per edge, the next edge
+  // out of its `from` and into its `to`.
+  std::vector<Ends> out_ends_, in_ends_;
+  std::vector<uint32_t> next_out_, next_in_;
 };
 
 /// JSON of the whole graph (docs/ir.md). `source` gives line/column for spans.

@@ -81,4 +81,47 @@ struct LexerLimits {
 std::vector<Token> lex(const SourceFile& source, Diagnostics& diags,
                        const LexerLimits& limits = {});
 
+/// The same tokens as lex(), one at a time: the parser pulls them as it goes,
+/// so the tokens of a big mission never all exist at once (a vector of
+/// millions of tokens is mostly the cost of fresh memory). lex() is a Lexer
+/// run to the end.
+class Lexer {
+ public:
+  /// `diags` may be null: problems are then not reported (a second pass over
+  /// a text whose problems a first pass has reported already).
+  Lexer(const SourceFile& source, Diagnostics* diags, const LexerLimits& limits = {});
+  /// The next token; EndOfFile, at the end, again on every later call.
+  Token next() {
+    Token t;
+    next(t);
+    return t;
+  }
+  /// The same, into `t` (the parser lexes straight into its token buffer).
+  void next(Token& t);
+  /// Tokens returned so far, EndOfFile included.
+  size_t count() const { return count_; }
+
+ private:
+  bool atEnd() const { return pos_ >= text_.size(); }
+  char peek(uint32_t ahead = 0) const {
+    return pos_ + ahead < text_.size() ? text_[pos_ + ahead] : '\0';
+  }
+  void make(Token& t, TokenKind kind, uint32_t begin) const;
+  void skipTrivia();
+  void name(Token& t);
+  void number(Token& t);
+  /// A punctuation token, or false after a stray byte (reported and skipped).
+  bool punctuation(Token& t);
+  void finish(uint32_t at);
+
+  std::string_view text_;
+  Diagnostics* diags_;
+  LexerLimits limits_;
+  uint32_t pos_ = 0;
+  size_t count_ = 0;
+  TokenKind last_ = TokenKind::EndOfFile;  ///< the kind of the token before, if any
+  bool done_ = false;
+  Token eof_;
+};
+
 }  // namespace sstar::mission

@@ -27,6 +27,8 @@
 // running inside it and ends it.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -56,20 +58,24 @@ struct PlanInstance {
   std::optional<double> period;  ///< seconds
   std::vector<std::string> incompatible_types;
   std::vector<std::string> incompatible_instances;
-  std::optional<ir::Expr> predicate;
+  /// The while-ensure predicate; shared with the graph's ensure clause.
+  std::shared_ptr<const ir::Expr> predicate;
   std::string label;
   ir::NodeId node = ir::kNoNode;  ///< the graph node it comes from
 };
 const char* roleName(PlanInstance::Role r);
 
+/// A temporal rule between the plan's instances, which it names by their
+/// index in NetworkPlan::instances (a big plan has millions of rules: ids as
+/// strings in each would be most of its size and of the time to build it).
 struct PlanRule {
-  std::vector<std::string> sources;
+  std::vector<uint32_t> sources;
   sstar::RuleEvent event = sstar::RuleEvent::Ended;
   sstar::RuleAction action = sstar::RuleAction::Activate;
-  std::vector<std::string> targets;
+  std::vector<uint32_t> targets;
   double delay = 0;  ///< seconds
   sstar::RuleGuard guard = sstar::RuleGuard::Always;
-  std::vector<std::string> unless_activated;
+  std::vector<uint32_t> unless_activated;
   std::string description;
 };
 
@@ -82,6 +88,8 @@ struct NetworkPlan {
   std::string mission_start, mission_end;  ///< ids of the mission's Start and End
   size_t removed_pseudo = 0;               ///< by the optimisation
   const PlanInstance* find(const std::string& id) const;
+  /// The index of the instance with that id in `instances`, or -1.
+  long indexOf(const std::string& id) const;
 };
 
 struct PlanOptions {

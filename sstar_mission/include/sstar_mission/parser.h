@@ -23,8 +23,10 @@ struct ParserLimits {
 ast::Mission parse(const std::vector<Token>& tokens, Diagnostics& diags,
                    const ParserLimits& limits = {});
 
-/// Lexes and parses `source`.
+/// Lexes and parses `source`, pulling tokens from the lexer as it goes (the
+/// diagnostics are the same, in the same order, as lexing first). `tokens`,
+/// if set, receives how many tokens the text has (lex(source).size()).
 ast::Mission parse(const SourceFile& source, Diagnostics& diags, const LexerLimits& lexer = {},
-                   const ParserLimits& parser = {});
+                   const ParserLimits& parser = {}, size_t* tokens = nullptr);
 
 }  // namespace sstar::mission

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sstar::mission {
@@ -17,16 +18,16 @@ struct UnitInfo {
 };
 
 /// The unit of that name, or null. "" is the dimensionless unit.
-const UnitInfo* findUnit(const std::string& name);
+const UnitInfo* findUnit(std::string_view name);
 /// Every unit name, for "did you mean".
 std::vector<std::string> unitNames();
 
 /// `value` written in unit `from` ("" = bare), expressed in unit `to`.
 /// A bare number is already in `to`. Empty (with `error` set) when the
 /// dimensions differ or a unit is unknown.
-std::optional<double> convertUnit(double value, const std::string& from, const std::string& to,
+std::optional<double> convertUnit(double value, std::string_view from, std::string_view to,
                                   std::string& error);
 /// `value` in unit `unit`, in SI.
-double toSI(double value, const std::string& unit);
+double toSI(double value, std::string_view unit);
 
 }  // namespace sstar::mission

@@ -14,15 +14,11 @@ CompileResult compileMission(const SourceFile& source, const Catalog& catalog, D
                              const CompileOptions& options) {
   CompileResult r;
   r.stats.bytes = source.text().size();
+  // The parser pulls tokens from the lexer (a big mission's token vector
+  // would cost more than lexing it), so the lexer's time is in parse_ms.
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<Token> tokens = lex(source, diags, options.lexer);
-  r.stats.lex_ms = msSince(t0);
-  r.stats.tokens = tokens.size();
-  t0 = std::chrono::steady_clock::now();
-  ast::Mission mission = parse(tokens, diags, options.parser);
+  ast::Mission mission = parse(source, diags, options.lexer, options.parser, &r.stats.tokens);
   r.stats.parse_ms = msSince(t0);
-  tokens.clear();
-  tokens.shrink_to_fit();
   t0 = std::chrono::steady_clock::now();
   r.graph = elaborate(mission, catalog, diags, options.elaborate, &r.stats.elaborate);
   r.stats.elaborate_ms = msSince(t0);

@@ -48,6 +48,24 @@ Diagnostic& Diagnostics::warning(Span span, std::string message) {
   return items_.back();
 }
 
+void Diagnostics::append(const Diagnostics& other) {
+  const bool overflowed = other.errors_ > other.max_errors_;
+  // Past its limit, `other` ends with its "too many errors" stand-in, which
+  // carries the span of the first error it did not keep.
+  const size_t stored = other.items_.size() - (overflowed ? 1 : 0);
+  for (size_t i = 0; i < stored; ++i) {
+    const Diagnostic& d = other.items_[i];
+    Diagnostic& added =
+        d.severity == Severity::Error ? error(d.span, d.message) : warning(d.span, d.message);
+    added.notes = d.notes;
+  }
+  if (!overflowed) return;
+  error(other.items_.back().span, std::string());
+  // This one is past its own limit by now (it has at most other's): the rest
+  // are only counted.
+  errors_ += other.errors_ - other.max_errors_ - 1;
+}
+
 void Diagnostics::note(Diagnostic& to, Span span, std::string message) {
   to.notes.push_back(Diagnostic{Severity::Note, span, std::move(message), {}});
 }

@@ -11,11 +11,21 @@
 #include "sstar_mission/elaborate.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <deque>
+#include <initializer_list>
 #include <limits>
+#include <memory>
+#include <new>
 #include <set>
+#include <stdexcept>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 
 #include "sstar_mission/units.h"
 
@@ -49,24 +59,89 @@ struct Def {
   const ast::Sequence& body() const { return phase ? phase->body : while_block->body; }
 };
 
+/// A call resolved once; every inlined copy of it shares what is here.
 struct ResolvedCall {
   const sstar::BehaviourManifest* manifest = nullptr;
-  std::vector<ir::Argument> arguments;
+  ir::ArgumentList arguments;  ///< a view of the graph's copy
+  std::string_view written;    ///< the name as written (the source, or written_)
+  bool done = false;           ///< resolved (once, even if it failed)
 };
 
 struct ResolvedEnsure {
-  double period = 0.1;
-  std::optional<ir::Expr> predicate;
-  std::vector<ir::Prohibition> prohibited;
+  ir::EnsureClause clause;
   std::vector<const ast::EnsureBehaviour*> behaviours;  ///< the required ones
-  std::string predicate_text;
+  std::shared_ptr<const ir::EnsureClause> shared;       ///< `clause`, once checked
+};
+
+/// A few values in place (most steps have one or two), more on the heap:
+/// lowering makes one per element, and a vector each would be two
+/// allocations per graph node.
+template <class T>
+class Few {
+ public:
+  Few() = default;
+  Few(std::initializer_list<T> values) {
+    for (const T& v : values) push_back(v);
+  }
+  Few(const Few& o) { *this = o; }
+  Few& operator=(const Few& o) {
+    if (this == &o) return *this;
+    std::memcpy(inline_, o.inline_, std::min(o.size_, kInline) * sizeof(T));
+    more_ = o.more_;
+    size_ = o.size_;
+    return *this;
+  }
+  Few(Few&& o) noexcept { *this = std::move(o); }
+  Few& operator=(Few&& o) noexcept {
+    std::memcpy(inline_, o.inline_, std::min(o.size_, kInline) * sizeof(T));
+    more_ = std::move(o.more_);
+    size_ = o.size_;
+    o.more_.clear();
+    o.size_ = 0;
+    return *this;
+  }
+  void push_back(const T& v) {
+    if (size_ < kInline) {
+      new (inlined() + size_) T(v);
+    } else {
+      if (size_ == kInline) more_.assign(inlined(), inlined() + kInline);
+      more_.push_back(v);
+    }
+    ++size_;
+  }
+  template <class... A>
+  void emplace_back(A&&... a) {
+    push_back(T{std::forward<A>(a)...});
+  }
+  const T* begin() const { return size_ <= kInline ? inlined() : more_.data(); }
+  const T* end() const { return begin() + size_; }
+  const T& front() const { return *begin(); }
+  const T& operator[](size_t i) const { return begin()[i]; }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+
+ private:
+  static_assert(std::is_trivially_copyable_v<T>, "kept in raw storage");
+  static constexpr size_t kInline = 2;
+  T* inlined() { return reinterpret_cast<T*>(inline_); }
+  const T* inlined() const { return reinterpret_cast<const T*>(inline_); }
+  // Not zeroed: a Step is made per element, and only size_ values are read.
+  alignas(T) unsigned char inline_[kInline * sizeof(T)];
+  size_t size_ = 0;
+  std::vector<T> more_;
 };
 
 /// What a lowered step looks like from outside: the nodes that start it
 /// (with a delay from the step's activation) and the nodes whose ends end it.
+/// A node that starts a step, `delay` seconds after the step is activated.
+struct Entry {
+  ir::NodeId node;
+  double delay;
+};
+
 struct Step {
-  std::vector<std::pair<ir::NodeId, double>> entries;
-  std::vector<ir::NodeId> exits;
+  Few<Entry> entries;
+  Few<ir::NodeId> exits;
   bool terminates = true;
 };
 
@@ -76,11 +151,18 @@ class Elaborator {
       : catalog_(catalog), diags_(diags), limits_(limits) {}
 
   ir::Graph run(const ast::Mission& m, ElaborateStats* stats) {
-    collectDefinitions(m);
+    mission_ = &m;
+    // The side tables, indexed by the numbers the parser gave the nodes.
+    calls_.resize(m.calls);
+    use_binding_.assign(m.elements, nullptr);
+    def_of_ast_.assign(m.definitions, nullptr);
+    ensures_.resize(m.definitions);
+    table_.reserve(m.definitions);
+    g_ = &graph_;
     // Pass 1.
     for (const auto& d : m.declarations) {
-      if (d.phase) define(nullptr, d.phase.get(), nullptr);
-      if (d.while_block) define(nullptr, nullptr, d.while_block.get());
+      if (d.phase) define(nullptr, d.phase, nullptr);
+      if (d.while_block) define(nullptr, nullptr, d.while_block);
     }
     uint64_t total = 2;  // the mission's Start and End
     std::vector<const Element*> stage = executionStage(m, total);
@@ -96,15 +178,20 @@ class Elaborator {
     if (stats) {
       stats->definitions = defs_.size();
       stats->uses = uses_;
-      stats->calls = calls_.size();
+      stats->calls = resolved_calls_;
     }
-    ir::Graph g;
+    if (diags_.hasErrors()) {
+      ir::Graph none;
+      none.source_name = diags_.source().name();
+      return none;
+    }
+    // Pass 2, into the graph that holds the calls' arguments already. Pass 1
+    // counted the nodes; there are a few more edges.
+    ir::Graph& g = graph_;
     g.source_name = diags_.source().name();
-    if (diags_.hasErrors()) return g;
-    // Pass 2.
-    g_ = &g;
-    g.start = newNode(ir::NodeKind::Start, "", m.start_kw, ir::kNoNode);
-    g.end = newNode(ir::NodeKind::End, "", m.end_kw, ir::kNoNode);
+    g.reserve(total, total + total / 2);
+    g.start = newNode(ir::NodeKind::Start, "", m.start_kw, ir::kNoNode).index;
+    g.end = newNode(ir::NodeKind::End, "", m.end_kw, ir::kNoNode).index;
     if (!lowerSequence(stage, ir::kNoNode, g.start, g.end) && !stage.empty() &&
         warned_stuck_.empty()) {
       diags_.warning(stage.back()->span, "the mission never ends by itself: this last step "
@@ -115,12 +202,15 @@ class Elaborator {
     checkProhibitions();
     g_ = nullptr;
     if (diags_.hasErrors()) return ir::Graph{};
-    return g;
+    return std::move(g);
   }
 
  private:
   // --- definitions ------------------------------------------------------------
+  /// Every definition in the file, by name, for "used before its
+  /// definition": made the first time a name is not in the table.
   void collectDefinitions(const ast::Mission& m) {
+    collected_ = true;
     for (const auto& d : m.declarations) {
       if (d.phase) collect(d.phase->name, d.phase->body);
       if (d.while_block) collect(d.while_block->name, d.while_block->body);
@@ -128,7 +218,7 @@ class Elaborator {
     collect(m.body);
   }
   void collect(const ast::Name& name, const ast::Sequence& body) {
-    if (!name.words.empty()) all_definitions_[name.words.front()].push_back(name.span);
+    if (!name.words.empty()) all_definitions_[std::string(name.words.front())].push_back(name.span);
     collect(body);
   }
   void collect(const ast::Sequence& s) {
@@ -165,12 +255,12 @@ class Elaborator {
       total = addSat(total, check(*e, true));
     };
     if (!m.declarations.empty()) {
-      for (const auto& e : items) run(e.get());
+      for (const auto& e : items) run(e);
       return stage;
     }
     size_t first = 0;
     while (first < items.size() && items[first]->kind == Element::Kind::Phase) {
-      define(nullptr, items[first]->phase.get(), nullptr);
+      define(nullptr, items[first]->phase, nullptr);
       ++first;
     }
     // Only juxtaposed whiles (the Yacc grammar's `whiles: while phases
@@ -179,7 +269,7 @@ class Elaborator {
     const Element* last_while = nullptr;
     for (size_t k = first; k < items.size(); ++k) {
       if (items[k]->kind == Element::Kind::While) {
-        last_while = items[k].get();
+        last_while = items[k];
       } else if (items[k]->kind != Element::Kind::Phase) {
         only_definitions = false;
       }
@@ -187,18 +277,18 @@ class Elaborator {
     }
     if (only_definitions && last_while != nullptr) {
       for (size_t k = first; k < items.size(); ++k) {
-        const Element* e = items[k].get();
+        const Element* e = items[k];
         if (e == last_while) {
           run(e);
         } else if (e->kind == Element::Kind::Phase) {
-          define(nullptr, e->phase.get(), nullptr);
+          define(nullptr, e->phase, nullptr);
         } else {
-          define(nullptr, nullptr, e->while_block.get());
+          define(nullptr, nullptr, e->while_block);
         }
       }
       return stage;
     }
-    for (size_t k = first; k < items.size(); ++k) run(items[k].get());
+    for (size_t k = first; k < items.size(); ++k) run(items[k]);
     return stage;
   }
 
@@ -215,7 +305,7 @@ class Elaborator {
     def->name_span = name.span;
     Def* d = def.get();
     defs_.push_back(std::move(def));
-    def_of_ast_[p ? static_cast<const void*>(p) : static_cast<const void*>(w)] = d;
+    def_of_ast_.at(p ? p->index : w->index) = d;
 
     size_t errors_before = diags_.errorCount();
     defining_.push_back(d);
@@ -243,7 +333,11 @@ class Elaborator {
                          "': uses after this point mean this definition");
       Diagnostics::note(diag, it->second->name_span, "the earlier definition is here");
     }
-    table_[d->name] = d;
+    if (it != table_.end()) {
+      it->second = d;
+    } else {
+      table_.emplace(d->name, d);
+    }
     return d;
   }
 
@@ -289,11 +383,11 @@ class Elaborator {
         return addSat(operand(*e.items[0]), operand(*e.items[1]));
       }
       case Element::Kind::Phase: {
-        Def* d = define(&e, e.phase.get(), nullptr);
+        Def* d = define(&e, e.phase, nullptr);
         return d ? addSat(d->size, kGroupNodes) : 0;
       }
       case Element::Kind::While: {
-        Def* d = define(&e, nullptr, e.while_block.get());
+        Def* d = define(&e, nullptr, e.while_block);
         return d ? addSat(d->size, kGroupNodes) : 0;
       }
     }
@@ -302,7 +396,7 @@ class Elaborator {
 
   uint64_t checkUse(const Element& e) {
     ++uses_;
-    const std::string& name = e.use.words.front();
+    const std::string name(e.use.words.front());
     for (const Def* d : defining_) {
       if (d->name == name) {
         Diagnostic& diag = diags_.error(
@@ -314,9 +408,10 @@ class Elaborator {
     }
     auto it = table_.find(name);
     if (it != table_.end()) {
-      use_binding_[&e] = it->second;
+      use_binding_.at(e.index) = it->second;
       return it->second->bad ? 0 : addSat(it->second->size, kGroupNodes);
     }
+    if (!collected_) collectDefinitions(*mission_);
     auto later = all_definitions_.find(name);
     if (later != all_definitions_.end()) {
       Diagnostic& diag = diags_.error(e.use.span, "'" + name + "' is used before its definition");
@@ -327,7 +422,7 @@ class Elaborator {
     }
     Diagnostic& diag = diags_.error(e.use.span, "unknown phase or while '" + name + "'");
     std::vector<std::string> names;
-    for (const auto& [n, d] : table_) names.push_back(n);
+    for (const auto& [n, d] : table_) names.emplace_back(n);
     std::sort(names.begin(), names.end());
     std::string guess = didYouMean(name, names);
     if (!guess.empty()) {
@@ -345,8 +440,18 @@ class Elaborator {
   }
 
   const sstar::BehaviourManifest* findBehaviour(const ast::Name& name, Span where) {
+    // A mission names few behaviours many times: one-word names found once
+    // are remembered (by their text, which decides the lookup).
+    const bool one = name.words.size() == 1;
+    if (one) {
+      auto it = found_.find(name.words.front());
+      if (it != found_.end()) return it->second;
+    }
     const sstar::BehaviourManifest* m = catalog_.findBehaviour(name.text());
-    if (m) return m;
+    if (m) {
+      if (one) found_.emplace(name.words.front(), m);
+      return m;
+    }
     Diagnostic& diag = diags_.error(where, "unknown behaviour '" + name.text() + "'");
     std::vector<std::string> keys;
     std::vector<std::string> names = catalog_.behaviourNames();
@@ -357,8 +462,9 @@ class Elaborator {
       auto at = std::find(keys.begin(), keys.end(), guess) - keys.begin();
       Diagnostics::note(diag, where, "did you mean '" + names[at] + "'?");
     } else if (name.words.size() == 1 && table_.count(name.words.front())) {
-      Diagnostics::note(diag, where, "'" + name.words.front() +
-                                         "' is a phase or while: use it without '()'");
+      Diagnostics::note(
+          diag, where,
+          "'" + std::string(name.words.front()) + "' is a phase or while: use it without '()'");
     }
     return nullptr;
   }
@@ -383,24 +489,29 @@ class Elaborator {
   }
 
   const ResolvedCall& resolveCall(const ast::Call& c) {
-    auto found = calls_.find(&c);
-    if (found != calls_.end()) return found->second;
-    ResolvedCall& r = calls_[&c];
+    ResolvedCall& r = calls_.at(c.index);
+    if (r.done) return r;
+    r.done = true;
+    ++resolved_calls_;
     const sstar::BehaviourManifest* m = findBehaviour(c.name, c.name.span);
     if (!m) return r;
-    std::string who = "'" + m->name + "'";
+    // Made in place in the graph (one per parameter); if the call turns out
+    // wrong they stay unused there, and the graph is dropped anyway.
+    ir::Argument* args = nullptr;
+    ir::ArgumentList list = graph_.newArguments(m->params.size(), args);
+    auto who = [&] { return "'" + m->name + "'"; };  // for messages only
     bool ok = true;
     if (c.args.size() > m->params.size()) {
       const ast::Arg& extra = c.args[m->params.size()];
       diags_.error(extra.span.begin == extra.span.end ? c.close : extra.span,
-                   who + " takes " + std::to_string(m->params.size()) + " argument" +
+                   who() + " takes " + std::to_string(m->params.size()) + " argument" +
                        (m->params.size() == 1 ? "" : "s") + " (" + paramList(*m) + "), not " +
                        std::to_string(c.args.size()));
       ok = false;
     }
     for (size_t k = 0; k < m->params.size(); ++k) {
       const sstar::ParamSpec& p = m->params[k];
-      ir::Argument a;
+      ir::Argument& a = args[k];
       a.param = p.name;
       a.slot = p.slot;
       const ast::Arg* arg = k < c.args.size() ? &c.args[k] : nullptr;
@@ -412,24 +523,31 @@ class Elaborator {
                            (slot >= 0 && !m->inputs[static_cast<size_t>(slot)].default_rep.empty());
         if (!has_default) {
           diags_.error(arg ? (arg->span.begin == arg->span.end ? c.close : arg->span) : c.close,
-                       "argument '" + p.name + "' of " + who +
-                           " has no default; give " + kindsText(p.kinds));
+                       "argument '" + p.name + "' of " + who() + " has no default; give " +
+                           kindsText(p.kinds));
           ok = false;
         }
-        r.arguments.push_back(std::move(a));
         continue;
       }
       a.span = arg->span;
-      a.text = std::string(diags_.source().slice(arg->span));
+      a.text = diags_.source().slice(arg->span);
       if (!resolveArgument(*m, p, *arg, a)) ok = false;
-      r.arguments.push_back(std::move(a));
     }
-    if (ok) r.manifest = m;
+    if (ok) {
+      r.manifest = m;
+      r.arguments = list;
+      if (c.name.words.size() == 1) {
+        r.written = c.name.words.front();
+      } else {
+        written_.push_back(c.name.text());
+        r.written = written_.back();
+      }
+    }
     return r;
   }
 
   bool numberArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p, double value,
-                      const std::string& unit, Span span, Span unit_span, ir::Argument& a) {
+                      std::string_view unit, Span span, Span unit_span, ir::Argument& a) {
     if ((p.kinds & sstar::kNumberArg) == 0) {
       diags_.error(span, "argument '" + p.name + "' of '" + m.name + "' takes " +
                              kindsText(p.kinds) + ", not a number");
@@ -441,7 +559,7 @@ class Elaborator {
       Diagnostic& d = diags_.error(unit.empty() ? span : unit_span,
                                    "argument '" + p.name + "' of '" + m.name + "': " + error);
       if (!unit.empty() && findUnit(unit) == nullptr) {
-        std::string guess = didYouMean(unit, unitNames());
+        std::string guess = didYouMean(std::string(unit), unitNames());
         if (!guess.empty()) Diagnostics::note(d, unit_span, "did you mean '" + guess + "'?");
       }
       return false;
@@ -468,7 +586,7 @@ class Elaborator {
       return numberArgument(m, p, arg.number.value, arg.number.unit, arg.span,
                             arg.number.unit_span, a);
     }
-    const std::string& name = arg.name.words.front();
+    const std::string name(arg.name.words.front());
     if (const SymbolInfo* s = catalog_.findSymbol(name); s && arg.field.empty()) {
       a.symbol = s->name;
       if (s->kind == SymbolInfo::Kind::Number) {
@@ -517,7 +635,8 @@ class Elaborator {
     return true;
   }
 
-  bool fieldOk(const RepresentationInfo& rep, const std::string& field, Span span) {
+  bool fieldOk(const RepresentationInfo& rep, std::string_view field_view, Span span) {
+    const std::string field(field_view);
     if (rep.fields.empty()) return true;  // structure not declared: checked at run time
     for (const auto& f : rep.fields) {
       if (f.name == field) return true;
@@ -543,7 +662,9 @@ class Elaborator {
 
   // --- ensure clauses -----------------------------------------------------------
   uint64_t checkEnsure(const ast::WhileDef& w) {
-    ResolvedEnsure& r = ensures_[&w];
+    auto& slot = ensures_.at(w.index);
+    if (!slot) slot = std::make_unique<ResolvedEnsure>();
+    ResolvedEnsure& r = *slot;
     const ast::EnsureClause& c = w.ensure;
     if (c.period) {
       std::string error;
@@ -554,7 +675,7 @@ class Elaborator {
         diags_.error(c.period->span, "the period of the ensure clause must be more than 0 s and "
                                      "at most a day");
       } else {
-        r.period = *v;
+        r.clause.period = *v;
       }
     }
     std::unordered_map<std::string, const ast::EnsureBehaviour*> required, prohibited;
@@ -573,7 +694,9 @@ class Elaborator {
           bothRequiredAndProhibited(w, *it->second, b);
         }
         prohibited.emplace(m->name, &b);
-        r.prohibited.push_back({m->name, std::string(diags_.source().slice(b.span)), b.span});
+        r.clause.prohibited.push_back(
+            {m->name, std::string(diags_.source().slice(b.span)), b.span});
+        prohibited_.insert(m);
         continue;
       }
       const ResolvedCall& rc = resolveCall(b.call);
@@ -591,10 +714,11 @@ class Elaborator {
       ++nodes;
     }
     if (c.predicate) {
-      r.predicate_text = std::string(diags_.source().slice(c.predicate->span));
+      r.clause.predicate_text = std::string(diags_.source().slice(c.predicate->span));
       auto e = expr(*c.predicate, true);
-      if (e) r.predicate = std::move(*e);
+      if (e) r.clause.predicate = std::move(*e);
     }
+    r.shared = std::make_shared<const ir::EnsureClause>(r.clause);
     return nodes;
   }
 
@@ -627,16 +751,17 @@ class Elaborator {
       o.display = a.number.unit;
       o.has_unit = !a.number.unit.empty();
       if (o.has_unit && findUnit(a.number.unit) == nullptr) {
-        Diagnostic& d = diags_.error(a.number.unit_span, "unknown unit '" + a.number.unit + "'");
-        std::string guess = didYouMean(a.number.unit, unitNames());
+        Diagnostic& d =
+            diags_.error(a.number.unit_span, "unknown unit '" + std::string(a.number.unit) + "'");
+        std::string guess = didYouMean(std::string(a.number.unit), unitNames());
         if (!guess.empty()) Diagnostics::note(d, a.number.unit_span, "did you mean '" + guess + "'?");
         return std::nullopt;
       }
       return o;
     }
-    const std::string& name = a.name.words.front();
+    const std::string name(a.name.words.front());
     const RepresentationInfo* rep = nullptr;
-    std::string field = a.field;
+    std::string field(a.field);
     Span field_span = a.field_span;
     std::string display;
     if (const SymbolInfo* s = catalog_.findSymbol(name); s && a.field.empty()) {
@@ -796,15 +921,16 @@ class Elaborator {
   }
 
   // --- pass 2: the graph ---------------------------------------------------------
-  ir::NodeId newNode(ir::NodeKind kind, std::string name, Span span, ir::NodeId parent) {
-    ir::Node n;
+  /// A node made in place in the graph; a member of `parent` when `member`.
+  ir::Node& newNode(ir::NodeKind kind, std::string_view name, Span span, ir::NodeId parent,
+                    bool member = true) {
+    ir::Node& n = g_->emplace();
     n.kind = kind;
-    n.name = std::move(name);
+    n.name = name;
     n.span = span;
     n.parent = parent;
-    ir::NodeId id = g_->add(std::move(n));
-    if (parent != ir::kNoNode) g_->node(parent).members.push_back(id);
-    return id;
+    if (member && parent != ir::kNoNode) g_->node(parent).members.push_back(n.index);
+    return n;
   }
 
   void link(ir::Relation r, ir::NodeId from, ir::NodeId to, Span span, double delay = 0,
@@ -820,16 +946,40 @@ class Elaborator {
   }
 
   /// A group node with its Start and End; returns the group.
-  ir::NodeId newGroup(ir::NodeKind kind, const std::string& name, Span span, ir::NodeId parent) {
-    ir::NodeId gnode = newNode(kind, name, span, parent);
-    ir::NodeId b = newNode(ir::NodeKind::Start, "", span, gnode);
-    ir::NodeId f = newNode(ir::NodeKind::End, "", span, gnode);
-    g_->node(gnode).begin = b;
-    g_->node(gnode).finish = f;
+  /// A group node with its Start and End, and room for `members` members.
+  ir::NodeId newGroup(ir::NodeKind kind, std::string_view name, Span span, ir::NodeId parent,
+                      size_t members) {
+    const ir::NodeId gnode = newNode(kind, name, span, parent).index;
     // Start/End are structural, not members in the sequence sense.
-    auto& members = g_->node(gnode).members;
-    members.clear();
+    const ir::NodeId b = newNode(ir::NodeKind::Start, "", span, gnode, false).index;
+    const ir::NodeId f = newNode(ir::NodeKind::End, "", span, gnode, false).index;
+    ir::Node& g = g_->node(gnode);
+    g.begin = b;
+    g.finish = f;
+    g.members.reserve(members);
     return gnode;
+  }
+
+  /// The direct members that lowering `items` makes (see lower()): one node
+  /// per call, use or definition, one per list member, two per connector.
+  template <class Items>
+  static size_t directMembers(const Items& items) {
+    size_t n = 0;
+    for (const auto& item : items) {
+      const Element& e = *item;
+      switch (e.kind) {
+        case Element::Kind::StartList:
+        case Element::Kind::EndList:
+          n += e.items.size();
+          break;
+        case Element::Kind::Binary:
+          n += 2;
+          break;
+        default:
+          n += 1;
+      }
+    }
+    return n;
   }
 
   bool terminates(ir::NodeId n) const {
@@ -840,7 +990,7 @@ class Elaborator {
   /// the sequence ends by itself.
   template <class Items>
   bool lowerSequence(const Items& items, ir::NodeId parent, ir::NodeId begin, ir::NodeId finish) {
-    std::vector<ir::NodeId> previous = {begin};
+    Few<ir::NodeId> previous = {begin};
     bool ends = true;
     const Element* stuck = nullptr;
     for (const auto& item : items) {
@@ -871,10 +1021,10 @@ class Elaborator {
   ir::NodeId operandNode(const Element& e, ir::NodeId parent) {
     if (atomic(e)) {
       Step s = lower(e, parent);
-      return s.entries.front().first;
+      return s.entries.front().node;
     }
-    ir::NodeId gnode = newGroup(ir::NodeKind::Phase, "", e.span, parent);
-    std::vector<const Element*> one = {&e};
+    const std::array<const Element*, 1> one = {&e};
+    ir::NodeId gnode = newGroup(ir::NodeKind::Phase, "", e.span, parent, directMembers(one));
     bool ends = lowerSequence(one, gnode, g_->node(gnode).begin, g_->node(gnode).finish);
     g_->node(gnode).termination = ends ? sstar::Termination::Terminating
                                        : sstar::Termination::Continuous;
@@ -892,7 +1042,7 @@ class Elaborator {
         return s;
       }
       case Element::Kind::Use: {
-        const Def* d = use_binding_.at(&e);
+        const Def* d = use_binding_.at(e.index);
         ir::NodeId n = instantiate(*d, e.span, parent);
         s.entries = {{n, 0}};
         s.exits = {n};
@@ -901,8 +1051,7 @@ class Elaborator {
       }
       case Element::Kind::Phase:
       case Element::Kind::While: {
-        const void* key = e.phase ? static_cast<const void*>(e.phase.get())
-                                  : static_cast<const void*>(e.while_block.get());
+        const uint32_t key = e.phase ? e.phase->index : e.while_block->index;
         ir::NodeId n = instantiate(*def_of_ast_.at(key), e.span, parent);
         s.entries = {{n, 0}};
         s.exits = {n};
@@ -910,13 +1059,13 @@ class Elaborator {
         return s;
       }
       case Element::Kind::StartList: {
-        std::vector<ir::NodeId> nodes;
+        Few<ir::NodeId> nodes;
         for (const auto& i : e.items) nodes.push_back(operandNode(*i, parent));
         s.entries = {{nodes.front(), 0}};
         for (size_t k = 1; k < nodes.size(); ++k)
           link(ir::Relation::StartsWith, nodes.front(), nodes[k], e.span);
-        s.exits = nodes;
         for (ir::NodeId n : nodes) s.terminates = s.terminates && terminates(n);
+        s.exits = std::move(nodes);
         return s;
       }
       case Element::Kind::EndList:
@@ -929,9 +1078,9 @@ class Elaborator {
 
   Step lowerEndList(const Element& e, ir::NodeId parent) {
     Step s;
-    std::vector<ir::NodeId> nodes;
+    Few<ir::NodeId> nodes;
     for (const auto& i : e.items) nodes.push_back(operandNode(*i, parent));
-    std::vector<ir::NodeId> finite, continuous;
+    Few<ir::NodeId> finite, continuous;
     for (ir::NodeId n : nodes) (terminates(n) ? finite : continuous).push_back(n);
     bool stagger = finite.size() >= 2;
     double longest = 0;
@@ -954,7 +1103,7 @@ class Elaborator {
     for (ir::NodeId c : continuous) {
       for (ir::NodeId f : finite) link(ir::Relation::EndsWith, c, f, e.span, 0, true);
     }
-    s.exits = nodes;
+    s.exits = std::move(nodes);
     s.terminates = !finite.empty();
     return s;
   }
@@ -1010,58 +1159,60 @@ class Elaborator {
   }
 
   ir::NodeId behaviourNode(const ast::Call& c, ir::NodeId parent, bool ensure) {
-    const ResolvedCall& r = calls_.at(&c);
-    ir::NodeId n = newNode(ir::NodeKind::Behaviour, r.manifest->name, c.span, parent);
-    ir::Node& node = g_->node(n);
-    node.written = c.name.text();
+    const ResolvedCall& r = calls_[c.index];
+    ir::Node& node = newNode(ir::NodeKind::Behaviour, r.manifest->name, c.span, parent);
+    const ir::NodeId n = node.index;
+    node.written = r.written;
     node.arguments = r.arguments;
     node.termination = r.manifest->termination;
-    if (r.manifest->duration_estimate) node.duration_estimate = toSeconds(*r.manifest->duration_estimate);
+    if (r.manifest->duration_estimate) {
+      node.duration_estimate = toSeconds(*r.manifest->duration_estimate);
+    }
     node.ensure = ensure;
+    if (prohibited_.count(r.manifest)) candidates_.push_back(n);
     return n;
   }
 
   ir::NodeId instantiate(const Def& d, Span use_span, ir::NodeId parent) {
     ir::NodeKind kind = d.phase ? ir::NodeKind::Phase : ir::NodeKind::While;
-    ir::NodeId gnode = newGroup(kind, d.name, use_span, parent);
+    const auto& items = d.body().items;
+    const size_t ensures = d.while_block ? ensures_.at(d.while_block->index)->behaviours.size() : 0;
+    ir::NodeId gnode = newGroup(kind, d.name, use_span, parent, directMembers(items) + ensures);
     ir::NodeId begin = g_->node(gnode).begin;
     ir::NodeId finish = g_->node(gnode).finish;
-    const auto& items = d.body().items;
     bool ends = lowerSequence(items, gnode, begin, finish);
     g_->node(gnode).termination = ends ? sstar::Termination::Terminating
                                        : sstar::Termination::Continuous;
     if (d.while_block) {
-      const ResolvedEnsure& r = ensures_.at(d.while_block);
+      const ResolvedEnsure& r = *ensures_.at(d.while_block->index);
       for (const ast::EnsureBehaviour* b : r.behaviours) {
         ir::NodeId en = behaviourNode(b->call, gnode, true);
         link(ir::Relation::StartsWith, begin, en, b->span);
         link(ir::Relation::EndsWith, en, finish, b->span);
       }
-      ir::Node& w = g_->node(gnode);
-      w.period = r.period;
-      w.predicate = r.predicate;
-      w.prohibited = r.prohibited;
-      w.predicate_text = r.predicate_text;
+      g_->node(gnode).ensure_clause = r.shared;
       whiles_.push_back(gnode);
+      // Its subtree is every node made since it, the last just now.
+      whiles_end_.push_back(static_cast<ir::NodeId>(g_->nodes().size() - 1));
     }
     return gnode;
   }
 
   // --- nested-ensure contradictions ------------------------------------------
-  void descendants(ir::NodeId n, std::vector<ir::NodeId>& out) const {
-    for (ir::NodeId m : g_->node(n).members) {
-      out.push_back(m);
-      descendants(m, out);
-    }
-  }
-
   void checkProhibitions() {
     std::set<std::pair<uint32_t, uint32_t>> reported;  // (prohibition, offender) spans
-    for (ir::NodeId w : whiles_) {
+    for (size_t k = 0; k < whiles_.size(); ++k) {
+      const ir::NodeId w = whiles_[k];
       const ir::Node& wn = g_->node(w);
-      if (wn.prohibited.empty()) continue;
-      std::vector<ir::NodeId> inside;
-      descendants(w, inside);
+      const std::vector<ir::Prohibition>& prohibited = wn.ensureClause().prohibited;
+      if (prohibited.empty()) continue;
+      // What runs inside w that a prohibition may name: the behaviours of a
+      // prohibited type in w's subtree. Nodes are made depth first, so the
+      // subtree is an index range and its order is the members' order; only
+      // those behaviours can offend, so the others are not visited.
+      std::vector<ir::NodeId> inside(
+          std::upper_bound(candidates_.begin(), candidates_.end(), w),
+          std::upper_bound(candidates_.begin(), candidates_.end(), whiles_end_[k]));
       // What encloses w and must run for its whole duration: the ensure
       // behaviours of every enclosing block.
       std::vector<ir::NodeId> enclosing;
@@ -1070,10 +1221,15 @@ class Elaborator {
           if (g_->node(m).ensure) enclosing.push_back(m);
         }
       }
-      for (const auto& pro : wn.prohibited) {
+      for (const auto& pro : prohibited) {
         auto offend = [&](ir::NodeId n, bool outer) {
           const ir::Node& node = g_->node(n);
-          if (node.kind != ir::NodeKind::Behaviour || node.name != pro.behaviour) return;
+          if (node.kind != ir::NodeKind::Behaviour) return;
+          // Most names differ in length or first letter: no call to compare.
+          if (node.name.size() != pro.behaviour.size() ||
+              (!node.name.empty() && node.name[0] != pro.behaviour[0]) ||
+              node.name != pro.behaviour)
+            return;
           if (node.ensure && node.parent == w) return;  // reported by the clause check
           if (!reported.insert({pro.span.begin, node.span.begin}).second) return;
           const ir::Node& owner = g_->node(node.parent == ir::kNoNode ? w : node.parent);
@@ -1102,14 +1258,28 @@ class Elaborator {
   ir::Graph* g_ = nullptr;
 
   std::vector<std::unique_ptr<Def>> defs_;
-  std::unordered_map<std::string, Def*> table_;
+  /// The definitions visible at this point, by name (views of Def::name).
+  std::unordered_map<std::string_view, Def*> table_;
   std::unordered_map<std::string, std::vector<Span>> all_definitions_;
-  std::unordered_map<const Element*, Def*> use_binding_;
-  std::unordered_map<const void*, Def*> def_of_ast_;
+  const ast::Mission* mission_ = nullptr;
+  bool collected_ = false;  ///< all_definitions_ is filled
+  // Side tables by the parser's numbering of the tree.
+  std::vector<Def*> use_binding_;  // by Element::index
+  std::vector<Def*> def_of_ast_;   // by PhaseDef/WhileDef::index
   std::vector<const Def*> defining_;
-  std::unordered_map<const ast::Call*, ResolvedCall> calls_;
-  std::unordered_map<const ast::WhileDef*, ResolvedEnsure> ensures_;
+  std::vector<ResolvedCall> calls_;                       // by Call::index
+  std::vector<std::unique_ptr<ResolvedEnsure>> ensures_;  // by WhileDef::index
+  size_t resolved_calls_ = 0;
+  std::deque<std::string> written_;  ///< multi-word names as written, joined
+  /// One-word behaviour names found in the catalog (views of the source).
+  std::unordered_map<std::string_view, const sstar::BehaviourManifest*> found_;
+  /// The graph; pass 1 keeps the calls' arguments in it.
+  ir::Graph graph_;
   std::vector<ir::NodeId> whiles_;
+  std::vector<ir::NodeId> whiles_end_;  ///< by while: the last node of its subtree
+  /// Manifests some ensure clause prohibits, and the behaviour nodes of them.
+  std::unordered_set<const sstar::BehaviourManifest*> prohibited_;
+  std::vector<ir::NodeId> candidates_;
   std::unordered_set<const Element*> warned_stuck_;
   size_t uses_ = 0;
   bool oversized_reported_ = false;

@@ -1,12 +1,16 @@
 #include "sstar_mission/ir.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <map>
-#include <set>
+#include <cstring>
+#include <deque>
+#include <new>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace sstar::mission::ir {
 
@@ -421,19 +425,20 @@ class JsonWriter {
       os_ << (n.ensure ? "true" : "false");
     }
     if (n.kind == NodeKind::While) {
-      num("period", n.period);
+      const EnsureClause& c = n.ensureClause();
+      num("period", c.period);
       key("predicate");
-      if (n.predicate) {
-        expr(*n.predicate);
+      if (c.predicate) {
+        expr(*c.predicate);
       } else {
         os_ << "null";
       }
-      str("predicate_text", n.predicate_text);
+      str("predicate_text", c.predicate_text);
       key("prohibited");
       os_ << '[';
-      for (size_t i = 0; i < n.prohibited.size(); ++i) {
+      for (size_t i = 0; i < c.prohibited.size(); ++i) {
         if (i) os_ << ", ";
-        const Prohibition& p = n.prohibited[i];
+        const Prohibition& p = c.prohibited[i];
         os_ << "{\"behaviour\": ";
         jsonString(os_, p.behaviour);
         str("text", p.text);
@@ -588,13 +593,14 @@ class DotWriter {
     std::string label = nd.kind == NodeKind::Phase ? "P" : "W";
     if (!nd.name.empty()) label += " " + nd.name;
     if (nd.kind == NodeKind::While) {
-      std::string pred = nd.predicate_text;
-      if (pred.empty() && nd.predicate) pred = exprText(*nd.predicate);
-      label += "\nensure every " + formatNumber(nd.period) + " s";
+      const EnsureClause& c = nd.ensureClause();
+      std::string pred = c.predicate_text;
+      if (pred.empty() && c.predicate) pred = exprText(*c.predicate);
+      label += "\nensure every " + formatNumber(c.period) + " s";
       if (!pred.empty()) label += ": " + pred;
-      if (!nd.prohibited.empty()) {
+      if (!c.prohibited.empty()) {
         label += "\nprohibited:";
-        for (const Prohibition& p : nd.prohibited) {
+        for (const Prohibition& p : c.prohibited) {
           label += ' ';
           label += p.behaviour.empty() ? p.text : p.behaviour;
         }
@@ -668,11 +674,42 @@ std::string exprText(const Expr& e) {
 // ---------------------------------------------------------------------------
 // Graph
 
+const EnsureClause& Node::ensureClause() const {
+  static const EnsureClause kNone;
+  return ensure_clause ? *ensure_clause : kNone;
+}
+
+size_t EdgeRange::size() const {
+  size_t n = 0;
+  for (uint32_t at = first_; at != kEnd; at = next_[at]) ++n;
+  return n;
+}
+
 NodeId Graph::add(Node n) {
   if (nodes_.size() >= kNoNode) throw std::length_error("ir::Graph: too many nodes");
   n.index = static_cast<NodeId>(nodes_.size());
   nodes_.push_back(std::move(n));
+  out_ends_.resize(nodes_.size());
+  in_ends_.resize(nodes_.size());
   return nodes_.back().index;
+}
+
+Node& Graph::emplace() {
+  if (nodes_.size() >= kNoNode) throw std::length_error("ir::Graph: too many nodes");
+  Node& n = nodes_.emplace_back();
+  n.index = static_cast<NodeId>(nodes_.size() - 1);
+  out_ends_.emplace_back();
+  in_ends_.emplace_back();
+  return n;
+}
+
+void Graph::reserve(size_t nodes, size_t edges) {
+  nodes_.reserve(nodes);
+  out_ends_.reserve(nodes);
+  in_ends_.reserve(nodes);
+  edges_.reserve(edges);
+  next_out_.reserve(edges);
+  next_in_.reserve(edges);
 }
 
 uint32_t Graph::link(Edge e) {
@@ -680,12 +717,35 @@ uint32_t Graph::link(Edge e) {
   if (e.from >= nodes_.size() || e.to >= nodes_.size()) {
     throw std::out_of_range("ir::Graph::link: no such node");
   }
-  if (edges_.size() >= UINT32_MAX) throw std::length_error("ir::Graph: too many edges");
+  if (edges_.size() >= EdgeRange::kEnd) throw std::length_error("ir::Graph: too many edges");
+  if (out_ends_.size() < nodes_.size()) {
+    out_ends_.resize(nodes_.size());
+    in_ends_.resize(nodes_.size());
+  }
   const auto idx = static_cast<uint32_t>(edges_.size());
   edges_.push_back(e);
-  nodes_[e.from].out.push_back(idx);
-  nodes_[e.to].in.push_back(idx);
+  next_out_.push_back(EdgeRange::kEnd);
+  next_in_.push_back(EdgeRange::kEnd);
+  // Appended at the tail of both lists, so each stays in edges() order.
+  auto append = [idx](Ends& ends, std::vector<uint32_t>& next) {
+    if (ends.last == EdgeRange::kEnd) {
+      ends.first = idx;
+    } else {
+      next[ends.last] = idx;
+    }
+    ends.last = idx;
+  };
+  append(out_ends_[e.from], next_out_);
+  append(in_ends_[e.to], next_in_);
   return idx;
+}
+
+EdgeRange Graph::out(NodeId n) const {
+  return {next_out_.data(), n < out_ends_.size() ? out_ends_[n].first : EdgeRange::kEnd};
+}
+
+EdgeRange Graph::in(NodeId n) const {
+  return {next_in_.data(), n < in_ends_.size() ? in_ends_[n].first : EdgeRange::kEnd};
 }
 
 const Node* Graph::find(const std::string& id) const {
@@ -695,68 +755,230 @@ const Node* Graph::find(const std::string& id) const {
   return nullptr;
 }
 
+namespace {
+
+/// A segment as a view (of the node's name, or of a made-up name), with its
+/// hash and first bytes, so that siblings are compared without touching
+/// their nodes again (most names fit in the prefix).
+struct Segment {
+  std::string_view text;
+  uint64_t hash = 0;
+  uint64_t prefix = 0;  ///< the first 8 bytes, zero-padded
+};
+
+uint64_t hashText(std::string_view s) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  h ^= h >> 32;  // the low bits pick a slot
+  return h;
+}
+
+Segment segment(std::string_view s) {
+  Segment g{s, hashText(s), 0};
+  std::memcpy(&g.prefix, s.data(), std::min<size_t>(8, s.size()));
+  return g;
+}
+
+bool operator==(const Segment& a, const Segment& b) {
+  if (a.hash != b.hash || a.prefix != b.prefix || a.text.size() != b.text.size()) return false;
+  return a.text.size() <= 8 || a.text.substr(8) == b.text.substr(8);
+}
+
+bool validSegment(std::string_view name) {
+  if (name.empty() || (name[0] >= '0' && name[0] <= '9')) return false;
+  for (char c : name) {
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+/// Segments with a number each (a count, a use), by their stored hash: small
+/// sets are searched in place, big ones (the top level of a long mission)
+/// in an open-addressing table; neither touches the nodes.
+class SegmentTable {
+ public:
+  explicit SegmentTable(size_t expected) {
+    if (expected > kLinear - 2) {
+      size_t n = 64;
+      while (n < 2 * expected + 4) n *= 2;
+      slots_.resize(n);
+      mask_ = n - 1;
+    }
+  }
+  /// The number for `s`, made 0 if new.
+  uint32_t& operator[](const Segment& s) {
+    if (slots_.empty()) {
+      for (size_t i = 0; i < small_size_; ++i) {
+        if (small_[i].first == s) return small_[i].second;
+      }
+      new (&small_[small_size_]) Entry{s, 0};
+      return small_[small_size_++].second;
+    }
+    size_t i = s.hash & mask_;
+    for (; slots_[i].used; i = (i + 1) & mask_) {
+      if (slots_[i].key == s) return slots_[i].value;
+    }
+    slots_[i].used = true;
+    slots_[i].key = s;
+    return slots_[i].value;
+  }
+  bool contains(const Segment& s) const {
+    if (slots_.empty()) {
+      for (size_t i = 0; i < small_size_; ++i) {
+        if (small_[i].first == s) return true;
+      }
+      return false;
+    }
+    for (size_t i = s.hash & mask_; slots_[i].used; i = (i + 1) & mask_) {
+      if (slots_[i].key == s) return true;
+    }
+    return false;
+  }
+
+ private:
+  // Up to this many, in place (no allocation: a mission has a set per group).
+  static constexpr size_t kLinear = 24;
+  struct Slot {
+    Segment key;
+    uint32_t value = 0;
+    bool used = false;
+  };
+  struct Entry {
+    Segment first;
+    uint32_t second;
+  };
+  // Not zeroed: only the first small_size_ are read (a table is made per set).
+  union {
+    Entry small_[kLinear];
+  };
+  size_t small_size_ = 0;
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+};
+
+/// Gives the members of one sibling set their segments: a segment that
+/// occurs once stays as it is, unless it is "start" or "end"; repeated ones
+/// get _1, _2, ... in index order; a suffix that would clash gets another
+/// _k. Made-up names are kept in `made`.
+void nameSiblings(const uint32_t* kids, size_t m, std::vector<Segment>& seg,
+                  std::vector<uint32_t>& count, std::vector<size_t>& later,
+                  std::deque<std::string>& made) {
+  auto at = [&](size_t a) -> const Segment& { return seg[kids[a]]; };
+  count.assign(m, 0);
+  {
+    SegmentTable counts(m);
+    for (size_t a = 0; a < m; ++a) ++counts[at(a)];
+    for (size_t a = 0; a < m; ++a) count[a] = counts[at(a)];
+  }
+  // "start" and "end" are the pseudo-nodes' in every sibling set.
+  SegmentTable taken(m + 2);
+  taken[segment("start")] = 1;
+  taken[segment("end")] = 1;
+  auto take = [&](const Segment& s) {
+    uint32_t& t = taken[s];
+    if (t != 0) return false;
+    t = 1;
+    return true;
+  };
+  later.clear();
+  // A name that occurs once keeps its segment, so a node's id changes only
+  // when its own name is repeated, not when a sibling happens to be called
+  // "X_1".
+  for (size_t a = 0; a < m; ++a) {
+    if (count[a] == 1 && take(at(a))) continue;
+    later.push_back(a);
+  }
+  if (later.empty()) return;
+  // Numbered per segment; the segments of `later` stay as they are until all
+  // of them are named (the counts above read them).
+  SegmentTable seen(later.size());
+  std::vector<Segment> named;
+  named.reserve(later.size());
+  for (size_t a : later) {
+    std::string s(at(a).text);
+    if (count[a] > 1) s += "_" + std::to_string(++seen[at(a)]);
+    if (taken.contains(segment(s))) {
+      for (size_t j = 1;; ++j) {
+        std::string t = s + "_" + std::to_string(j);
+        if (!taken.contains(segment(t))) {
+          s = std::move(t);
+          break;
+        }
+      }
+    }
+    made.push_back(std::move(s));
+    const Segment kept = segment(made.back());
+    take(kept);
+    named.push_back(kept);
+  }
+  for (size_t i = 0; i < later.size(); ++i) seg[kids[later[i]]] = named[i];
+}
+
+}  // namespace
+
 void Graph::assignIds() {
   const NodeId n = static_cast<NodeId>(nodes_.size());
-
-  // Pseudo-nodes named after their owner: the mission's, and each group's.
+  // One pass over the nodes gathers what naming needs into small arrays (a
+  // node is 200 bytes; these are a few), so the later passes stay in cache.
   std::vector<NodeId> owner(n, kNoNode);  // group whose begin/finish it is
-  std::vector<bool> pseudo(n, false);
-  if (start < n) pseudo[start] = true;
-  if (end < n) pseudo[end] = true;
+  std::vector<uint8_t> pseudo(n, 0);
+  std::vector<NodeId> key(n);  // the parent, or n at the top level
+  std::vector<Segment> seg(n);
+  std::deque<std::string> made;                   // segments that are not a node's name
+  std::vector<std::pair<NodeId, NodeId>> claims;  // (group, its begin or finish)
+  if (start < n) pseudo[start] = 1;
+  if (end < n) pseudo[end] = 1;
+  static const Segment kStart = segment("start"), kEnd = segment("end");
   for (NodeId i = 0; i < n; ++i) {
-    if (!isGroup(nodes_[i])) continue;
-    for (NodeId p : {nodes_[i].begin, nodes_[i].finish}) {
-      if (p < n && p != start && p != end && !isGroup(nodes_[p]) && owner[p] == kNoNode) {
-        owner[p] = i;
-        pseudo[p] = true;
-      }
+    const Node& nd = nodes_[i];
+    key[i] = nd.parent < i ? nd.parent : n;
+    if (nd.kind == NodeKind::Start) {
+      seg[i] = kStart;
+    } else if (nd.kind == NodeKind::End) {
+      seg[i] = kEnd;
+    } else if (validSegment(nd.name)) {
+      seg[i] = segment(nd.name);
+    } else {
+      made.push_back(sanitiseSegment(nd.name));
+      seg[i] = segment(made.back());
+    }
+    if (isGroup(nd)) {
+      claims.emplace_back(i, nd.begin);
+      claims.emplace_back(i, nd.finish);
+    }
+  }
+  // Pseudo-nodes named after their owner: the mission's, and each group's
+  // (the first group, by index, that names it).
+  for (const auto& [g, p] : claims) {
+    if (p < n && p != start && p != end && !isGroup(nodes_[p]) && owner[p] == kNoNode) {
+      owner[p] = g;
+      pseudo[p] = 1;
     }
   }
 
   // Segments, sibling set by sibling set. A Start/End that nothing owns (only
   // a hand-built graph has one) is named like any sibling so ids stay unique.
-  std::map<NodeId, std::vector<NodeId>> siblings;  // parent -> children in index order
-  std::vector<std::string> seg(n);
+  // The sets, as lists of children by parent (n = the top level), in index
+  // order.
+  std::vector<uint32_t> first(static_cast<size_t>(n) + 2, 0);
   for (NodeId i = 0; i < n; ++i) {
-    if (pseudo[i]) continue;
-    const Node& nd = nodes_[i];
-    if (nd.kind == NodeKind::Start) {
-      seg[i] = "start";
-    } else if (nd.kind == NodeKind::End) {
-      seg[i] = "end";
-    } else {
-      seg[i] = sanitiseSegment(nd.name);
-    }
-    siblings[nd.parent < i ? nd.parent : kNoNode].push_back(i);
+    if (!pseudo[i]) ++first[key[i] + 1];
   }
-  for (auto& [parent, kids] : siblings) {
-    (void)parent;
-    std::map<std::string, size_t> count;
-    for (NodeId k : kids) ++count[seg[k]];
-    // "start" and "end" are the pseudo-nodes' in every sibling set.
-    std::set<std::string> taken = {"start", "end"};
-    std::vector<NodeId> later;
-    // A name that occurs once keeps its segment, so a node's id changes only
-    // when its own name is repeated, not when a sibling happens to be called
-    // "X_1".
-    for (NodeId k : kids) {
-      if (count[seg[k]] == 1 && taken.insert(seg[k]).second) continue;
-      later.push_back(k);
+  for (size_t k = 1; k < first.size(); ++k) first[k] += first[k - 1];
+  std::vector<uint32_t> kids(first.back());
+  {
+    std::vector<uint32_t> fill(first.begin(), first.end() - 1);
+    for (NodeId i = 0; i < n; ++i) {
+      if (!pseudo[i]) kids[fill[key[i]]++] = i;
     }
-    std::map<std::string, size_t> seen;
-    for (NodeId k : later) {
-      std::string s = seg[k];
-      if (count[seg[k]] > 1) s += "_" + std::to_string(++seen[seg[k]]);
-      if (!taken.insert(s).second) {
-        for (size_t j = 1;; ++j) {
-          std::string t = s + "_" + std::to_string(j);
-          if (taken.insert(t).second) {
-            s = std::move(t);
-            break;
-          }
-        }
-      }
-      seg[k] = std::move(s);
+  }
+  std::vector<uint32_t> count;
+  std::vector<size_t> later;
+  for (size_t k = 0; k + 1 < first.size(); ++k) {
+    if (first[k + 1] > first[k]) {
+      nameSiblings(kids.data() + first[k], first[k + 1] - first[k], seg, count, later, made);
     }
   }
 
@@ -764,33 +986,136 @@ void Graph::assignIds() {
   // a group names its Start and End as soon as it is named itself.
   if (start < n) nodes_[start].id = "start";
   if (end < n) nodes_[end].id = "end";
+  std::string path;
   for (NodeId i = 0; i < n; ++i) {
     if (pseudo[i]) continue;
     Node& nd = nodes_[i];
-    nd.id = nd.parent < i ? nodes_[nd.parent].id + "/" + seg[i] : seg[i];
+    const std::string_view own = seg[i].text;
+    if (key[i] != n) {
+      const std::string& above = nodes_[key[i]].id;
+      path.clear();
+      path.reserve(above.size() + 1 + own.size());
+      path += above;
+      path += '/';
+      path += own;
+      nd.id = path;
+    } else {
+      nd.id = own;
+    }
     if (isGroup(nd)) {
       for (NodeId p : {nd.begin, nd.finish}) {
         if (p < n && owner[p] == i) {
-          nodes_[p].id = nd.id + (p == nd.begin ? "/start" : "/end");
+          std::string& id = nodes_[p].id;
+          id.clear();
+          id.reserve(nd.id.size() + 6);
+          id += nd.id;
+          id += p == nd.begin ? "/start" : "/end";
         }
       }
     }
   }
 }
 
-size_t Graph::memoryBytes() const {
-  size_t b = vectorHeap(nodes_) + vectorHeap(edges_) + stringHeap(source_name);
-  for (const Node& n : nodes_) {
-    b += stringHeap(n.id) + stringHeap(n.name) + stringHeap(n.written) +
-         stringHeap(n.predicate_text);
-    b += vectorHeap(n.members) + vectorHeap(n.arguments) + vectorHeap(n.prohibited) +
-         vectorHeap(n.out) + vectorHeap(n.in);
-    for (const Argument& a : n.arguments) {
-      b += stringHeap(a.param) + stringHeap(a.slot) + stringHeap(a.representation) +
-           stringHeap(a.field) + stringHeap(a.symbol) + stringHeap(a.text);
+ArgumentList::ArgumentList(std::vector<Argument> arguments) {
+  if (arguments.empty()) return;
+  owned_ = std::make_shared<const std::vector<Argument>>(std::move(arguments));
+  data_ = owned_->data();
+  size_ = static_cast<uint32_t>(owned_->size());
+}
+
+namespace {
+size_t argumentHeap(const Argument& a) {
+  return stringHeap(a.param) + stringHeap(a.slot) + stringHeap(a.representation) +
+         stringHeap(a.field) + stringHeap(a.symbol) + stringHeap(a.text);
+}
+}  // namespace
+
+size_t ArgumentList::ownedHeapBytes() const {
+  if (!owned_) return 0;
+  // The shared block: the vector with its control block, then its elements.
+  size_t b = sizeof(*owned_) + 2 * sizeof(long) + owned_->capacity() * sizeof(Argument);
+  for (const Argument& a : *owned_) b += argumentHeap(a);
+  return b / static_cast<size_t>(owned_.use_count());
+}
+
+/// The arguments of a graph's calls, in chunks that never move once filled,
+/// so that the nodes' views stay valid as more are added.
+class Graph::ArgumentStore {
+ public:
+  ArgumentList keep(std::vector<Argument>& arguments) {
+    const size_t n = arguments.size();
+    if (n == 0) return {};
+    std::vector<Argument>& c = room(n);
+    const size_t at = c.size();
+    for (Argument& a : arguments) c.push_back(std::move(a));
+    return ArgumentList::view(c.data() + at, n);
+  }
+  ArgumentList make(size_t n, Argument*& out) {
+    out = nullptr;
+    if (n == 0) return {};
+    std::vector<Argument>& c = room(n);
+    const size_t at = c.size();
+    c.resize(at + n);  // within the reserved capacity: nothing moves
+    out = c.data() + at;
+    return ArgumentList::view(out, n);
+  }
+  size_t heapBytes() const {
+    // Arguments made in place are filled after make(): their strings are
+    // counted here, not as they are added.
+    size_t b = chunks_.capacity() * sizeof(chunks_[0]);
+    for (const auto& c : chunks_) {
+      b += c.capacity() * sizeof(Argument);
+      for (const Argument& a : c) b += argumentHeap(a);
     }
-    for (const Prohibition& p : n.prohibited) b += stringHeap(p.behaviour) + stringHeap(p.text);
-    if (n.predicate) b += exprHeap(*n.predicate);
+    return b;
+  }
+
+ private:
+  /// A chunk with room for n more.
+  std::vector<Argument>& room(size_t n) {
+    if (chunks_.empty() || chunks_.back().capacity() - chunks_.back().size() < n) {
+      chunks_.emplace_back();
+      chunks_.back().reserve(std::max(kChunk, n));
+    }
+    return chunks_.back();
+  }
+  // 256 arguments: a 54 KiB chunk, below malloc's mmap threshold.
+  static constexpr size_t kChunk = 256;
+
+  std::vector<std::vector<Argument>> chunks_;
+};
+
+ArgumentList Graph::keepArguments(std::vector<Argument>& arguments) {
+  if (!arguments_) arguments_ = std::make_shared<ArgumentStore>();
+  return arguments_->keep(arguments);
+}
+
+ArgumentList Graph::newArguments(size_t n, Argument*& out) {
+  if (!arguments_) arguments_ = std::make_shared<ArgumentStore>();
+  return arguments_->make(n, out);
+}
+
+namespace {
+size_t clauseHeap(const std::shared_ptr<const EnsureClause>& c) {
+  if (!c) return 0;
+  size_t b =
+      sizeof(*c) + 2 * sizeof(long) + stringHeap(c->predicate_text) + vectorHeap(c->prohibited);
+  for (const Prohibition& p : c->prohibited) b += stringHeap(p.behaviour) + stringHeap(p.text);
+  if (c->predicate) b += exprHeap(*c->predicate);
+  return b / static_cast<size_t>(c.use_count());
+}
+}  // namespace
+
+size_t Graph::memoryBytes() const {
+  size_t b = vectorHeap(nodes_) + vectorHeap(edges_) + vectorHeap(out_ends_) +
+             vectorHeap(in_ends_) + vectorHeap(next_out_) + vectorHeap(next_in_) +
+             stringHeap(source_name);
+  if (arguments_) b += arguments_->heapBytes() / static_cast<size_t>(arguments_.use_count());
+  // A block the nodes share is divided among its owners, so that the sum
+  // counts it once (when this graph holds every reference to it).
+  for (const Node& n : nodes_) {
+    b += stringHeap(n.id) + stringHeap(n.name) + stringHeap(n.written);
+    b += vectorHeap(n.members) + n.arguments.ownedHeapBytes() + clauseHeap(n.ensure_clause);
   }
   return b;
 }

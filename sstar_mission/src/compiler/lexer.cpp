@@ -1,12 +1,14 @@
 #include "sstar_mission/lexer.h"
 
 #include <algorithm>
-
-#include <cctype>
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <string_view>
+#include <system_error>
 
 namespace sstar::mission {
 
@@ -105,268 +107,324 @@ struct Keyword {
   const char* text;
   TokenKind kind;
 };
-constexpr Keyword kKeywords[] = {
-    {"start", TokenKind::KwStart},   {"end", TokenKind::KwEnd},
-    {"phase", TokenKind::KwPhase},   {"while", TokenKind::KwWhile},
-    {"ensure", TokenKind::KwEnsure}, {"and", TokenKind::KwAnd},
-    {"or", TokenKind::KwOr},         {"within", TokenKind::KwWithin},
-    {"during", TokenKind::KwDuring}, {"starts", TokenKind::KwStarts},
-    {"ends", TokenKind::KwEnds},     {"with", TokenKind::KwWith},
-    {"after", TokenKind::KwAfter},
-};
+// By length (2 to 6 letters), so that a name is compared with at most four.
+constexpr Keyword kKeywords2[] = {{"or", TokenKind::KwOr}};
+constexpr Keyword kKeywords3[] = {{"end", TokenKind::KwEnd}, {"and", TokenKind::KwAnd}};
+constexpr Keyword kKeywords4[] = {{"ends", TokenKind::KwEnds}, {"with", TokenKind::KwWith}};
+constexpr Keyword kKeywords5[] = {{"start", TokenKind::KwStart},
+                                  {"phase", TokenKind::KwPhase},
+                                  {"while", TokenKind::KwWhile},
+                                  {"after", TokenKind::KwAfter}};
+constexpr Keyword kKeywords6[] = {{"ensure", TokenKind::KwEnsure},
+                                  {"within", TokenKind::KwWithin},
+                                  {"during", TokenKind::KwDuring},
+                                  {"starts", TokenKind::KwStarts}};
 
-bool isNameStart(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+// Character classes, by byte.
+enum : uint8_t { kNameStart = 1, kNameChar = 2, kDigit = 4, kSpace = 8 };
+constexpr std::array<uint8_t, 256> makeClasses() {
+  std::array<uint8_t, 256> c{};
+  for (int b = 'a'; b <= 'z'; ++b) c[b] = kNameStart | kNameChar;
+  for (int b = 'A'; b <= 'Z'; ++b) c[b] = kNameStart | kNameChar;
+  c['_'] = kNameStart | kNameChar;
+  for (int b = '0'; b <= '9'; ++b) c[b] = kNameChar | kDigit;
+  // std::isspace in the C locale.
+  for (int b : {' ', '\t', '\n', '\v', '\f', '\r'}) c[b] = kSpace;
+  return c;
 }
-bool isNameChar(char c) { return isNameStart(c) || (c >= '0' && c <= '9'); }
-bool isDigit(char c) { return c >= '0' && c <= '9'; }
+constexpr std::array<uint8_t, 256> kClasses = makeClasses();
+bool is(char c, uint8_t cls) { return (kClasses[static_cast<unsigned char>(c)] & cls) != 0; }
+bool isNameStart(char c) { return is(c, kNameStart); }
+bool isNameChar(char c) { return is(c, kNameChar); }
+bool isDigit(char c) { return is(c, kDigit); }
+bool isSpace(char c) { return is(c, kSpace); }
+char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
-/// All lexer state.
-struct Lexer {
-  const SourceFile& src;
-  std::string_view text;
-  Diagnostics& diags;
-  const LexerLimits& limits;
-  uint32_t pos = 0;
-  std::vector<Token> out;
-
-  char peek(uint32_t ahead = 0) const {
-    return pos + ahead < text.size() ? text[pos + ahead] : '\0';
+/// The keyword `word` spells, ignoring case when `fold`; null if none.
+/// Keywords are 2 to 6 lower-case letters, so most names are rejected on
+/// their length or first letter without comparing.
+const Keyword* keyword(std::string_view word, bool fold) {
+  const Keyword* first = nullptr;
+  size_t n = 0;
+  switch (word.size()) {
+    case 2:
+      first = kKeywords2, n = std::size(kKeywords2);
+      break;
+    case 3:
+      first = kKeywords3, n = std::size(kKeywords3);
+      break;
+    case 4:
+      first = kKeywords4, n = std::size(kKeywords4);
+      break;
+    case 5:
+      first = kKeywords5, n = std::size(kKeywords5);
+      break;
+    case 6:
+      first = kKeywords6, n = std::size(kKeywords6);
+      break;
+    default:
+      return nullptr;
   }
-  bool atEnd() const { return pos >= text.size(); }
-
-  void push(TokenKind kind, uint32_t begin) {
-    Token t;
-    t.kind = kind;
-    t.span = {begin, pos};
-    t.text = text.substr(begin, pos - begin);
-    out.push_back(std::move(t));
+  const char c0 = fold ? lower(word[0]) : word[0];
+  for (const Keyword* k = first; k != first + n; ++k) {
+    if (k->text[0] != c0) continue;
+    bool same = true;
+    for (size_t i = 1; i < word.size() && same; ++i)
+      same = (fold ? lower(word[i]) : word[i]) == k->text[i];
+    if (same) return k;
   }
+  return nullptr;
+}
 
-  // Whitespace and comments: `// ...` to the end of the line, `/* ... */`.
-  void skipTrivia() {
-    for (;;) {
-      while (!atEnd() && std::isspace(static_cast<unsigned char>(peek())) != 0) ++pos;
-      if (peek() == '/' && peek(1) == '/') {
-        while (!atEnd() && peek() != '\n') ++pos;
-      } else if (peek() == '/' && peek(1) == '*') {
-        uint32_t begin = pos;
-        pos += 2;
-        while (!atEnd() && !(peek() == '*' && peek(1) == '/')) ++pos;
-        if (atEnd()) {
-          diags.error(Span{begin, begin + 2},
-                      "unterminated comment: '*/' expected before the end of the file");
-          return;
-        }
-        pos += 2;
-      } else {
-        return;
-      }
-    }
-  }
-
-  /// The keyword `word` spells, ignoring case when `fold`; null if none.
-  /// Keywords are 2 to 6 lower-case letters, so most names are rejected on
-  /// their length or first letter without comparing.
-  static const Keyword* keyword(std::string_view word, bool fold) {
-    if (word.size() < 2 || word.size() > 6) return nullptr;
-    auto lower = [](char c) {
-      return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
-    };
-    char first = fold ? lower(word[0]) : word[0];
-    for (const auto& k : kKeywords) {
-      if (k.text[0] != first || std::strlen(k.text) != word.size()) continue;
-      bool same = true;
-      for (size_t i = 1; i < word.size() && same; ++i)
-        same = (fold ? lower(word[i]) : word[i]) == k.text[i];
-      if (same) return &k;
-    }
-    return nullptr;
-  }
-
-  void name() {
-    uint32_t begin = pos;
-    while (isNameChar(peek())) ++pos;
-    std::string_view word = text.substr(begin, pos - begin);
-    if (const Keyword* k = keyword(word, false)) {
-      push(k->kind, begin);
-      return;
-    }
-    // START and END are reported by the parser, which also recovers from them.
-    if (const Keyword* k = keyword(word, true);
-        k != nullptr && k->kind != TokenKind::KwStart && k->kind != TokenKind::KwEnd) {
-      diags.warning(Span{begin, pos}, "'" + std::string(word) + "' is a name, not the keyword '" +
-                                          k->text + "': keywords are lower case");
-    }
-    if (word.size() > limits.max_name_length) {
-      diags.error(Span{begin, pos}, "name is " + std::to_string(word.size()) +
-                                        " characters long; at most " +
-                                        std::to_string(limits.max_name_length) + " are allowed");
-    }
-    push(TokenKind::Identifier, begin);
-    if (out.back().text.size() > limits.max_name_length)
-      out.back().text = out.back().text.substr(0, limits.max_name_length);
-  }
-
-  // number = ["-"] digits ["." digits] [("e"|"E") ["+"|"-"] digits] [unit]
-  // unit   = letters ["/" letters], right after the number (10cm, 45deg, 2s, 0.3m/s)
-  void number() {
-    uint32_t begin = pos;
-    if (peek() == '-') ++pos;
-    while (isDigit(peek())) ++pos;
-    if (peek() == '.' && isDigit(peek(1))) {
-      ++pos;
-      while (isDigit(peek())) ++pos;
-    }
-    if ((peek() == 'e' || peek() == 'E') &&
-        (isDigit(peek(1)) || ((peek(1) == '+' || peek(1) == '-') && isDigit(peek(2))))) {
-      pos += 2;
-      while (isDigit(peek())) ++pos;
-    }
-    uint32_t digits_end = pos;
-    std::string digits(text.substr(begin, digits_end - begin));
-    uint32_t unit_begin = pos;
-    while (isNameChar(peek())) ++pos;
-    // A speed: 0.3m/s, 10deg/s ("/" then letters; "//" is a comment).
-    if (pos > unit_begin && peek() == '/' && isNameStart(peek(1))) {
-      ++pos;
-      while (isNameChar(peek())) ++pos;
-    }
-    push(TokenKind::Number, begin);
-    Token& t = out.back();
-    t.number = std::strtod(digits.c_str(), nullptr);
-    if (!std::isfinite(t.number)) {
-      diags.error(Span{begin, digits_end}, "number '" + digits + "' is out of range");
-      t.number = 0;
-    }
-    if (pos > unit_begin) {
-      t.unit = text.substr(unit_begin, pos - unit_begin);
-      t.unit_span = {unit_begin, pos};
-      if (t.unit.size() > limits.max_name_length) {
-        diags.error(t.unit_span, "unit is " + std::to_string(t.unit.size()) + " characters long");
-        t.unit = t.unit.substr(0, limits.max_name_length);
-      }
-    }
-  }
-
-  bool previousIsValue() const {
-    if (out.empty()) return false;
-    TokenKind k = out.back().kind;
-    return k == TokenKind::Identifier || k == TokenKind::Number || k == TokenKind::RParen;
-  }
-
-  void punctuation() {
-    uint32_t begin = pos;
-    char c = peek();
-    char n = peek(1);
-    auto one = [&](TokenKind k) {
-      ++pos;
-      push(k, begin);
-    };
-    auto two = [&](TokenKind k) {
-      pos += 2;
-      push(k, begin);
-    };
-    switch (c) {
-      case ';':
-        return one(TokenKind::Semicolon);
-      case ',':
-        return one(TokenKind::Comma);
-      case '(':
-        return one(TokenKind::LParen);
-      case ')':
-        return one(TokenKind::RParen);
-      case '[':
-        return one(TokenKind::LBracket);
-      case ']':
-        return one(TokenKind::RBracket);
-      case '{':
-        return one(TokenKind::LBrace);
-      case '}':
-        return one(TokenKind::RBrace);
-      case '.':
-        return one(TokenKind::Dot);
-      case '!':
-        return n == '=' ? two(TokenKind::NotEqual) : one(TokenKind::Bang);
-      case '=':
-        return n == '=' ? two(TokenKind::EqualEqual) : one(TokenKind::Equal);
-      case '<':
-        return n == '=' ? two(TokenKind::LessEqual) : one(TokenKind::Less);
-      case '>':
-        return n == '=' ? two(TokenKind::GreaterEqual) : one(TokenKind::Greater);
-      case '&':
-        if (n == '&') return two(TokenKind::AndAnd);
-        diags.error(Span::at(begin), "unexpected '&': did you mean '&&'?");
-        ++pos;
-        return;
-      case '|':
-        if (n == '|') return two(TokenKind::OrOr);
-        diags.error(Span::at(begin), "unexpected '|': did you mean '||'?");
-        ++pos;
-        return;
-      default:
-        break;
-    }
-    // Anything else: one diagnostic for a run of unexpected bytes.
-    while (!atEnd() && !isNameChar(peek()) &&
-           std::isspace(static_cast<unsigned char>(peek())) == 0 &&
-           std::strchr(";,()[]{}!=<>&|/-.", peek()) == nullptr) {
-      ++pos;
-    }
-    if (pos == begin) ++pos;
-    auto byte = static_cast<unsigned char>(c);
-    std::string what;
-    if (byte >= 0x20 && byte < 0x7f) {
-      what = std::string("unexpected character '") + c + "'";
-    } else {
-      static const char* hex = "0123456789abcdef";
-      what = std::string("unexpected byte 0x") + hex[byte >> 4] + hex[byte & 15] +
-             (byte >= 0x80 ? " (names and keywords are ASCII)" : "");
-    }
-    diags.error(Span{begin, pos}, what);
-  }
-
-  void run() {
-    if (text.size() > limits.max_input_bytes) {
-      diags.error(Span::at(0), "mission is " + std::to_string(text.size()) + " bytes; at most " +
-                                   std::to_string(limits.max_input_bytes) + " are accepted");
-      pos = 0;
-      push(TokenKind::EndOfFile, 0);
-      return;
-    }
-    for (;;) {
-      skipTrivia();
-      if (atEnd()) break;
-      if (out.size() >= limits.max_tokens) {
-        diags.error(Span::at(pos),
-                    "more than " + std::to_string(limits.max_tokens) + " tokens; stopping here");
-        break;
-      }
-      char c = peek();
-      if (isNameStart(c)) {
-        name();
-      } else if (isDigit(c) || (c == '-' && isDigit(peek(1)) && !previousIsValue())) {
-        number();
-      } else {
-        punctuation();
-      }
-    }
-    uint32_t end = static_cast<uint32_t>(text.size());
-    pos = end;
-    push(TokenKind::EndOfFile, end);
-  }
-};
+bool isValue(TokenKind k) {
+  return k == TokenKind::Identifier || k == TokenKind::Number || k == TokenKind::RParen;
+}
 
 }  // namespace
 
+Lexer::Lexer(const SourceFile& source, Diagnostics* diags, const LexerLimits& limits)
+    : text_(source.text()), diags_(diags), limits_(limits) {}
+
+void Lexer::make(Token& t, TokenKind kind, uint32_t begin) const {
+  t.kind = kind;
+  t.span = {begin, pos_};
+  t.text = text_.substr(begin, pos_ - begin);
+  t.number = 0;
+  t.unit = {};
+  t.unit_span = {};
+}
+
+void Lexer::finish(uint32_t at) {
+  pos_ = at;
+  make(eof_, TokenKind::EndOfFile, at);
+  done_ = true;
+}
+
+void Lexer::next(Token& t) {
+  if (done_) {
+    t = eof_;
+    return;
+  }
+  if (text_.size() > limits_.max_input_bytes) {
+    if (diags_) {
+      diags_->error(Span::at(0), "mission is " + std::to_string(text_.size()) + " bytes; at most " +
+                                     std::to_string(limits_.max_input_bytes) + " are accepted");
+    }
+    ++count_;
+    finish(0);
+    t = eof_;
+    return;
+  }
+  for (;;) {
+    skipTrivia();
+    if (atEnd()) break;
+    if (count_ >= limits_.max_tokens) {
+      if (diags_) {
+        diags_->error(Span::at(pos_),
+                      "more than " + std::to_string(limits_.max_tokens) + " tokens; stopping here");
+      }
+      break;
+    }
+    const char c = text_[pos_];
+    if (isNameStart(c)) {
+      name(t);
+    } else if (isDigit(c) || (c == '-' && isDigit(peek(1)) && !isValue(last_))) {
+      number(t);
+    } else if (!punctuation(t)) {
+      continue;  // a stray byte, reported and skipped
+    }
+    ++count_;
+    last_ = t.kind;
+    return;
+  }
+  ++count_;
+  finish(static_cast<uint32_t>(text_.size()));
+  t = eof_;
+}
+
+// Whitespace and comments: `// ...` to the end of the line, `/* ... */`.
+void Lexer::skipTrivia() {
+  for (;;) {
+    const uint32_t size = static_cast<uint32_t>(text_.size());
+    while (pos_ < size && isSpace(text_[pos_])) ++pos_;
+    if (peek() == '/' && peek(1) == '/') {
+      while (!atEnd() && text_[pos_] != '\n') ++pos_;
+    } else if (peek() == '/' && peek(1) == '*') {
+      const uint32_t begin = pos_;
+      pos_ += 2;
+      while (!atEnd() && !(text_[pos_] == '*' && peek(1) == '/')) ++pos_;
+      if (atEnd()) {
+        if (diags_) {
+          diags_->error(Span{begin, begin + 2},
+                        "unterminated comment: '*/' expected before the end of the file");
+        }
+        return;
+      }
+      pos_ += 2;
+    } else {
+      return;
+    }
+  }
+}
+
+void Lexer::name(Token& t) {
+  const uint32_t begin = pos_;
+  const uint32_t size = static_cast<uint32_t>(text_.size());
+  while (pos_ < size && isNameChar(text_[pos_])) ++pos_;
+  std::string_view word = text_.substr(begin, pos_ - begin);
+  if (const Keyword* k = keyword(word, false)) return make(t, k->kind, begin);
+  if (diags_) {
+    // START and END are reported by the parser, which also recovers from them.
+    if (const Keyword* k = keyword(word, true);
+        k != nullptr && k->kind != TokenKind::KwStart && k->kind != TokenKind::KwEnd) {
+      diags_->warning(Span{begin, pos_}, "'" + std::string(word) +
+                                             "' is a name, not the keyword '" + k->text +
+                                             "': keywords are lower case");
+    }
+    if (word.size() > limits_.max_name_length) {
+      diags_->error(Span{begin, pos_},
+                    "name is " + std::to_string(word.size()) + " characters long; at most " +
+                        std::to_string(limits_.max_name_length) + " are allowed");
+    }
+  }
+  make(t, TokenKind::Identifier, begin);
+  if (t.text.size() > limits_.max_name_length) t.text = t.text.substr(0, limits_.max_name_length);
+}
+
+// number = ["-"] digits ["." digits] [("e"|"E") ["+"|"-"] digits] [unit]
+// unit   = letters ["/" letters], right after the number (10cm, 45deg, 2s, 0.3m/s)
+void Lexer::number(Token& t) {
+  const uint32_t begin = pos_;
+  if (peek() == '-') ++pos_;
+  while (isDigit(peek())) ++pos_;
+  if (peek() == '.' && isDigit(peek(1))) {
+    ++pos_;
+    while (isDigit(peek())) ++pos_;
+  }
+  if ((peek() == 'e' || peek() == 'E') &&
+      (isDigit(peek(1)) || ((peek(1) == '+' || peek(1) == '-') && isDigit(peek(2))))) {
+    pos_ += 2;
+    while (isDigit(peek())) ++pos_;
+  }
+  const uint32_t digits_end = pos_;
+  const std::string_view digits = text_.substr(begin, digits_end - begin);
+  const uint32_t unit_begin = pos_;
+  while (isNameChar(peek())) ++pos_;
+  // A speed: 0.3m/s, 10deg/s ("/" then letters; "//" is a comment).
+  if (pos_ > unit_begin && peek() == '/' && isNameStart(peek(1))) {
+    ++pos_;
+    while (isNameChar(peek())) ++pos_;
+  }
+  make(t, TokenKind::Number, begin);
+  // from_chars reads exactly this syntax, correctly rounded like strtod, and
+  // needs no NUL-terminated copy; out of range, strtod says what the value is
+  // (inf, or a denormal or zero).
+  auto r = std::from_chars(digits.data(), digits.data() + digits.size(), t.number);
+  if (r.ec != std::errc()) t.number = std::strtod(std::string(digits).c_str(), nullptr);
+  if (!std::isfinite(t.number)) {
+    if (diags_) {
+      diags_->error(Span{begin, digits_end},
+                    "number '" + std::string(digits) + "' is out of range");
+    }
+    t.number = 0;
+  }
+  if (pos_ > unit_begin) {
+    t.unit = text_.substr(unit_begin, pos_ - unit_begin);
+    t.unit_span = {unit_begin, pos_};
+    if (t.unit.size() > limits_.max_name_length) {
+      if (diags_) {
+        diags_->error(t.unit_span, "unit is " + std::to_string(t.unit.size()) + " characters long");
+      }
+      t.unit = t.unit.substr(0, limits_.max_name_length);
+    }
+  }
+}
+
+bool Lexer::punctuation(Token& out) {
+  const uint32_t begin = pos_;
+  const char c = peek();
+  const char n = peek(1);
+  auto one = [&](TokenKind k) {
+    ++pos_;
+    make(out, k, begin);
+    return true;
+  };
+  auto two = [&](TokenKind k) {
+    pos_ += 2;
+    make(out, k, begin);
+    return true;
+  };
+  switch (c) {
+    case ';':
+      return one(TokenKind::Semicolon);
+    case ',':
+      return one(TokenKind::Comma);
+    case '(':
+      return one(TokenKind::LParen);
+    case ')':
+      return one(TokenKind::RParen);
+    case '[':
+      return one(TokenKind::LBracket);
+    case ']':
+      return one(TokenKind::RBracket);
+    case '{':
+      return one(TokenKind::LBrace);
+    case '}':
+      return one(TokenKind::RBrace);
+    case '.':
+      return one(TokenKind::Dot);
+    case '!':
+      return n == '=' ? two(TokenKind::NotEqual) : one(TokenKind::Bang);
+    case '=':
+      return n == '=' ? two(TokenKind::EqualEqual) : one(TokenKind::Equal);
+    case '<':
+      return n == '=' ? two(TokenKind::LessEqual) : one(TokenKind::Less);
+    case '>':
+      return n == '=' ? two(TokenKind::GreaterEqual) : one(TokenKind::Greater);
+    case '&':
+      if (n == '&') return two(TokenKind::AndAnd);
+      if (diags_) diags_->error(Span::at(begin), "unexpected '&': did you mean '&&'?");
+      ++pos_;
+      return false;
+    case '|':
+      if (n == '|') return two(TokenKind::OrOr);
+      if (diags_) diags_->error(Span::at(begin), "unexpected '|': did you mean '||'?");
+      ++pos_;
+      return false;
+    default:
+      break;
+  }
+  // Anything else: one diagnostic for a run of unexpected bytes.
+  while (!atEnd() && !isNameChar(peek()) && !isSpace(peek()) &&
+         std::strchr(";,()[]{}!=<>&|/-.", peek()) == nullptr) {
+    ++pos_;
+  }
+  if (pos_ == begin) ++pos_;
+  if (diags_ == nullptr) return false;
+  const auto byte = static_cast<unsigned char>(c);
+  std::string what;
+  if (byte >= 0x20 && byte < 0x7f) {
+    what = std::string("unexpected character '") + c + "'";
+  } else {
+    static const char* hex = "0123456789abcdef";
+    what = std::string("unexpected byte 0x") + hex[byte >> 4] + hex[byte & 15] +
+           (byte >= 0x80 ? " (names and keywords are ASCII)" : "");
+  }
+  diags_->error(Span{begin, pos_}, what);
+  return false;
+}
+
 std::vector<Token> lex(const SourceFile& source, Diagnostics& diags, const LexerLimits& limits) {
-  Lexer lx{source, source.text(), diags, limits, 0, {}};
+  Lexer lx(source, &diags, limits);
+  std::vector<Token> out;
   // Reserved, not touched: a token takes at least two bytes of text on
   // average in any mission worth lexing, so this avoids regrowing (and
   // copying) a vector of millions of tokens.
-  lx.out.reserve(std::min(source.text().size() / 3 + 16, limits.max_tokens + 1));
-  lx.run();
-  return std::move(lx.out);
+  out.reserve(std::min(source.text().size() / 3 + 16, limits.max_tokens + 1));
+  do {
+    out.push_back(lx.next());
+  } while (out.back().kind != TokenKind::EndOfFile);
+  return out;
 }
 
 }  // namespace sstar::mission

@@ -259,6 +259,19 @@ class NetDotWriter {
     if (it == index_.end()) return std::nullopt;
     return it->second;
   }
+  /// An instance a rule names by index; none if out of range (a hand-built plan).
+  std::optional<size_t> find(uint32_t k) const {
+    if (k >= plan_.instances.size()) return std::nullopt;
+    return k;
+  }
+  /// The ids of the instances a rule names ("#k" for a dangling index).
+  std::string idsOf(const std::vector<uint32_t>& ks) const {
+    std::vector<std::string> ids;
+    for (uint32_t k : ks) {
+      ids.push_back(k < plan_.instances.size() ? plan_.instances[k].id : "#" + std::to_string(k));
+    }
+    return joined(ids);
+  }
 
   const BehaviourManifest* manifestOf(const PlanInstance& i) const {
     if (isPseudoType(i.behaviour)) return nullptr;
@@ -543,7 +556,7 @@ class NetDotWriter {
       if (r.guard == sstar::RuleGuard::NotStarted) label += " if not started";
     }
     std::string tooltip = r.description.empty() ? label : r.description;
-    if (!r.unless_activated.empty()) tooltip += "; unless activated: " + joined(r.unless_activated);
+    if (!r.unless_activated.empty()) tooltip += "; unless activated: " + idsOf(r.unless_activated);
     const char* colour = actionColour(r.action);
     const std::string style =
         std::string("style=dotted, penwidth=1.5, color=") + colour + ", fontcolor=" + colour;

@@ -3,6 +3,7 @@
 #include "sstar_mission/netplan.h"
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -38,6 +39,13 @@ const PlanInstance* NetworkPlan::find(const std::string& id) const {
   return nullptr;
 }
 
+long NetworkPlan::indexOf(const std::string& id) const {
+  for (size_t k = 0; k < instances.size(); ++k) {
+    if (instances[k].id == id) return static_cast<long>(k);
+  }
+  return -1;
+}
+
 namespace {
 
 using ir::Node;
@@ -47,29 +55,54 @@ using ir::Relation;
 
 bool isGroup(const Node& n) { return n.kind == NodeKind::Phase || n.kind == NodeKind::While; }
 
+constexpr uint32_t kNone = 0xffffffffu;
+
+using Ids = std::vector<uint32_t>;  // instance indices
+
+/// The parts joined, in one allocation (a plan has a description per rule).
+template <class... Parts>
+std::string cat(const Parts&... parts) {
+  const std::string_view views[] = {std::string_view(parts)...};
+  size_t size = 0;
+  for (std::string_view v : views) size += v.size();
+  std::string out;
+  out.reserve(size);
+  for (std::string_view v : views) out += v;
+  return out;
+}
+
+/// `a` followed by the members of `b` that are not in it.
+Ids merged(Ids a, const Ids& b) {
+  for (uint32_t x : b) {
+    if (std::find(a.begin(), a.end(), x) == a.end()) a.push_back(x);
+  }
+  return a;
+}
+
 class Planner {
  public:
   Planner(const ir::Graph& g, const Catalog& catalog, const PlanOptions& options)
       : g_(g), catalog_(catalog), options_(options) {}
 
   NetworkPlan run() {
+    const size_t n = g_.nodes().size();
+    instance_of_.assign(n, kNone);
+    cancel_of_.assign(n, kNone);
+    stoppable_.assign(n, 0);
+    seen_.assign(n, 0);
+    cancels_inside_.reserve(n / 4 + 16);
     findStoppableGroups();
     instances();
     rules();
     supportingAndDefault();
-    std::set<std::string> reps;
-    for (const auto& i : plan_.instances) {
-      for (const auto& a : i.arguments) {
-        if (a && !a->number) reps.insert(a->representation);
-      }
-    }
-    plan_.representations.assign(reps.begin(), reps.end());
+    plan_.representations.assign(reps_.begin(), reps_.end());
     if (options_.optimise) plan_.removed_pseudo = removePseudoBehaviours(plan_);
     return std::move(plan_);
   }
 
  private:
   const Node& node(NodeId n) const { return g_.node(n); }
+  const std::string& id(uint32_t instance) const { return plan_.instances[instance].id; }
 
   // --- instances --------------------------------------------------------------
   void findStoppableGroups() {
@@ -86,18 +119,27 @@ class Planner {
         default:
           break;
       }
-      if (target != ir::kNoNode && isGroup(node(target))) stoppable_.insert(target);
+      if (target != ir::kNoNode && isGroup(node(target))) stoppable_[target] = 1;
     }
   }
 
-  void add(PlanInstance i) {
-    index_[i.id] = plan_.instances.size();
+  uint32_t add(PlanInstance i) {
+    const auto k = static_cast<uint32_t>(plan_.instances.size());
     plan_.instances.push_back(std::move(i));
+    return k;
   }
 
   void instances() {
+    // About one instance per node; exact would need a pass of its own.
+    plan_.instances.reserve(g_.nodes().size() + 16);
     for (const Node& n : g_.nodes()) {
-      PlanInstance i;
+      if (n.kind == NodeKind::Phase) {
+        if (stoppable_[n.index]) addCancel(n);
+        continue;
+      }
+      // Made in place: an instance is a few hundred bytes.
+      instance_of_[n.index] = static_cast<uint32_t>(plan_.instances.size());
+      PlanInstance& i = plan_.instances.emplace_back();
       i.id = n.id;
       i.node = n.index;
       switch (n.kind) {
@@ -105,12 +147,12 @@ class Planner {
         case NodeKind::End:
           i.behaviour = n.kind == NodeKind::Start ? sstar::kStartBehaviour : sstar::kEndBehaviour;
           i.role = PlanInstance::Role::Pseudo;
-          add(std::move(i));
           break;
         case NodeKind::Behaviour:
           i.behaviour = n.name;
           i.role = PlanInstance::Role::Mission;
           i.reactive = false;  // activated by its rules, not armed (5.4)
+          i.arguments.reserve(n.arguments.size());
           for (const auto& a : n.arguments) {
             switch (a.kind) {
               case ir::Argument::Kind::Default:
@@ -122,22 +164,30 @@ class Planner {
               case ir::Argument::Kind::Representation:
               case ir::Argument::Kind::Field:
                 i.arguments.push_back(PlanBinding{a.representation, a.field, std::nullopt});
+                // The representations the plan binds by name (runs of one are common).
+                if (last_rep_ == nullptr || *last_rep_ != a.representation) {
+                  reps_.insert(a.representation);
+                  last_rep_ = &a.representation;
+                }
                 break;
             }
           }
-          if (n.ensure) mission_types_.insert(n.name);
-          mission_types_.insert(n.name);
-          add(std::move(i));
+          if (seen_types_.insert(n.name).second) mission_types_.insert(n.name);
           break;
         case NodeKind::While: {
           i.behaviour = sstar::kWhileEnsureBehaviour;
           i.role = PlanInstance::Role::WhileEnsure;
-          i.period = n.period;
-          i.predicate = n.predicate;
+          const ir::EnsureClause& clause = n.ensureClause();
+          i.period = clause.period;
+          if (clause.predicate) {
+            // Shares the graph's clause, which every copy of the block has.
+            auto owner = n.ensure_clause;
+            i.predicate = std::shared_ptr<const ir::Expr>(owner, &*owner->predicate);
+          }
           // Exception records name their block by this label: the block's
           // instance id, which tells inlined copies apart (3.1.5 has two W1s).
           i.label = n.id;
-          for (const auto& p : n.prohibited) {
+          for (const auto& p : clause.prohibited) {
             if (std::find(i.incompatible_types.begin(), i.incompatible_types.end(), p.behaviour) ==
                 i.incompatible_types.end())
               i.incompatible_types.push_back(p.behaviour);
@@ -145,12 +195,10 @@ class Planner {
           for (NodeId p = n.parent; p != ir::kNoNode; p = node(p).parent) {
             if (node(p).kind == NodeKind::While) i.incompatible_instances.push_back(node(p).id);
           }
-          add(std::move(i));
-          if (stoppable_.count(n.index)) addCancel(n);
+          if (stoppable_[n.index]) addCancel(n);  // after the while-ensure, as it always was
           break;
         }
         case NodeKind::Phase:
-          if (stoppable_.count(n.index)) addCancel(n);
           break;
       }
     }
@@ -162,66 +210,74 @@ class Planner {
     c.behaviour = sstar::kEndBehaviour;
     c.role = PlanInstance::Role::Cancel;
     c.node = n.index;
-    add(std::move(c));
+    cancel_of_[n.index] = add(std::move(c));
   }
 
   // --- how nodes appear in rules ---------------------------------------------
   /// Instances to activate for node n, with everything that starts with it.
-  void activation(NodeId n, std::vector<std::string>& out, std::unordered_set<NodeId>& seen) {
-    if (!seen.insert(n).second) return;
+  void activation(NodeId n, Ids& out) {
+    if (seen_[n] == stamp_) return;
+    seen_[n] = stamp_;
     const Node& x = node(n);
     switch (x.kind) {
       case NodeKind::Phase:
-        activation(x.begin, out, seen);  // with what starts with the Start
+        activation(x.begin, out);  // with what starts with the Start
         break;
       case NodeKind::While:
-        activation(x.begin, out, seen);
-        out.push_back(x.id);  // the while-ensure behaviour
+        activation(x.begin, out);
+        out.push_back(instance_of_[n]);  // the while-ensure behaviour
         break;
       default:
-        out.push_back(x.id);
+        out.push_back(instance_of_[n]);
         break;
     }
-    for (uint32_t e : x.out) {
+    for (uint32_t e : g_.out(n)) {
       const ir::Edge& edge = g_.edges()[e];
-      if (edge.relation == Relation::StartsWith) activation(edge.to, out, seen);
+      if (edge.relation == Relation::StartsWith) activation(edge.to, out);
     }
   }
-  std::vector<std::string> activation(NodeId n) {
-    std::vector<std::string> out;
-    std::unordered_set<NodeId> seen;
-    activation(n, out, seen);
+  Ids activation(NodeId n) {
+    Ids out;
+    // A new mark for "seen in this walk", instead of a set per walk.
+    if (++stamp_ == 0) {
+      std::fill(seen_.begin(), seen_.end(), 0);
+      stamp_ = 1;
+    }
+    activation(n, out);
     return out;
   }
-  std::string startedOf(NodeId n) const {
+  uint32_t startedOf(NodeId n) const {
     const Node& x = node(n);
-    return isGroup(x) ? node(x.begin).id : x.id;
+    return instance_of_[isGroup(x) ? x.begin : n];
   }
-  std::string endedOf(NodeId n) const {
+  uint32_t endedOf(NodeId n) const {
     const Node& x = node(n);
-    return isGroup(x) ? node(x.finish).id : x.id;
+    return instance_of_[isGroup(x) ? x.finish : n];
   }
-  /// Cancel markers of the stoppable groups around n (not n itself).
-  std::vector<std::string> cancels(NodeId n) const {
-    std::vector<std::string> out;
-    for (NodeId p = node(n).parent; p != ir::kNoNode; p = node(p).parent) {
-      if (stoppable_.count(p)) out.push_back(node(p).id + "/cancel");
-    }
-    return out;
+  /// Cancel markers of the stoppable groups around n (not n itself), inner
+  /// first; the same for every node of a group, so made once per group.
+  const Ids& cancels(NodeId n) {
+    static const Ids kNoCancels;
+    const NodeId p = node(n).parent;
+    return p == ir::kNoNode ? kNoCancels : cancelsInside(p);
   }
-  static std::vector<std::string> merged(std::vector<std::string> a,
-                                         const std::vector<std::string>& b) {
-    for (const auto& x : b) {
-      if (std::find(a.begin(), a.end(), x) == a.end()) a.push_back(x);
+  const Ids& cancelsInside(NodeId group) {
+    auto it = cancels_inside_.find(group);
+    if (it != cancels_inside_.end()) return it->second;
+    Ids out;
+    if (stoppable_[group]) out.push_back(cancel_of_[group]);
+    const NodeId p = node(group).parent;
+    if (p != ir::kNoNode) {
+      const Ids& above = cancelsInside(p);
+      out.insert(out.end(), above.begin(), above.end());
     }
-    return a;
+    return cancels_inside_.emplace(group, std::move(out)).first->second;
   }
 
-  void rule(std::vector<std::string> sources, sstar::RuleEvent event, sstar::RuleAction action,
-            std::vector<std::string> targets, std::vector<std::string> unless,
+  void rule(Ids sources, sstar::RuleEvent event, sstar::RuleAction action, Ids targets, Ids unless,
             std::string description, double delay = 0,
             sstar::RuleGuard guard = sstar::RuleGuard::Always) {
-    PlanRule r;
+    PlanRule& r = plan_.rules.emplace_back();
     r.sources = std::move(sources);
     r.event = event;
     r.action = action;
@@ -230,79 +286,87 @@ class Planner {
     r.description = std::move(description);
     r.delay = delay;
     r.guard = guard;
-    plan_.rules.push_back(std::move(r));
   }
 
   /// Everything inside group n that can be running: behaviours and
   /// while-ensure behaviours, deep.
-  void inside(NodeId n, std::vector<std::string>& out) const {
+  void inside(NodeId n, Ids& out) const {
     for (NodeId m : node(n).members) {
       const Node& x = node(m);
-      if (x.kind == NodeKind::Behaviour || x.kind == NodeKind::While) out.push_back(x.id);
+      if (x.kind == NodeKind::Behaviour || x.kind == NodeKind::While)
+        out.push_back(instance_of_[m]);
       if (isGroup(x)) inside(m, out);
     }
   }
 
-  void stop(NodeId n, const std::vector<std::string>& sources, sstar::RuleEvent event,
-            const std::vector<std::string>& unless, const std::string& why) {
+  void stop(NodeId n, const Ids& sources, sstar::RuleEvent event, const Ids& unless,
+            const std::string& why) {
     const Node& x = node(n);
     if (!isGroup(x)) {
-      rule(sources, event, sstar::RuleAction::Stop, {x.id}, unless, why);
+      rule(sources, event, sstar::RuleAction::Stop, {instance_of_[n]}, unless, why);
       return;
     }
     // Disarm the group first (its cancel marker), then stop what runs in it,
     // then end it: its End is what the rules outside wait for.
-    std::string finish = node(x.finish).id;
-    rule(sources, event, sstar::RuleAction::Activate, {x.id + "/cancel"},
-         merged(unless, {finish}), why + " (disarm " + x.id + ")");
-    std::vector<std::string> running;
+    const uint32_t finish = instance_of_[x.finish];
+    rule(sources, event, sstar::RuleAction::Activate, {cancel_of_[n]}, merged(unless, {finish}),
+         cat(why, " (disarm ", x.id, ")"));
+    Ids running;
     inside(n, running);
-    if (!running.empty())
-      rule(sources, event, sstar::RuleAction::Stop, running, unless, why);
+    if (!running.empty()) rule(sources, event, sstar::RuleAction::Stop, running, unless, why);
     rule(sources, event, sstar::RuleAction::Activate, {finish}, merged(unless, {finish}),
-         why + " (end " + x.id + ")");
+         cat(why, " (end ", x.id, ")"));
   }
 
   // --- rules -------------------------------------------------------------------
   void rules() {
+    plan_.rules.reserve(g_.nodes().size() + g_.edges().size() / 2);
     followedBy();
     for (const auto& e : g_.edges()) {
-      std::vector<std::string> unless = merged(cancels(e.from), cancels(e.to));
-      const std::string a = node(e.from).id, b = node(e.to).id;
+      switch (e.relation) {
+        case Relation::FollowedBy:
+        case Relation::StartsWith:
+          continue;
+        default:
+          break;
+      }
+      const Ids unless = merged(cancels(e.from), cancels(e.to));
+      const std::string& a = node(e.from).id;
+      const std::string& b = node(e.to).id;
       switch (e.relation) {
         case Relation::FollowedBy:
         case Relation::StartsWith:
           break;
         case Relation::Within:
           rule({startedOf(e.to)}, sstar::RuleEvent::Started, sstar::RuleAction::Activate,
-               activation(e.from), unless, a + " within " + b);
+               activation(e.from), unless, cat(a, " within ", b));
           if (node(e.to).termination == sstar::Termination::Continuous)
-            stop(e.to, {endedOf(e.from)}, sstar::RuleEvent::Ended, unless, a + " within " + b);
+            stop(e.to, {endedOf(e.from)}, sstar::RuleEvent::Ended, unless, cat(a, " within ", b));
           rule({endedOf(e.to)}, sstar::RuleEvent::Ended, sstar::RuleAction::Violation,
-               {endedOf(e.from)}, unless, a + " within " + b + ": " + b + " ended first", 0,
+               {endedOf(e.from)}, unless, cat(a, " within ", b, ": ", b, " ended first"), 0,
                sstar::RuleGuard::NotEnded);
           break;
         case Relation::During:
           rule({startedOf(e.to)}, sstar::RuleEvent::Started, sstar::RuleAction::Activate,
-               activation(e.from), unless, a + " during " + b);
+               activation(e.from), unless, cat(a, " during ", b));
           break;
         case Relation::StartsAfter:
           rule({endedOf(e.to)}, sstar::RuleEvent::Ended, sstar::RuleAction::Activate,
-               activation(e.from), unless, a + " starts after " + b, e.delay);
+               activation(e.from), unless, cat(a, " starts after ", b), e.delay);
           break;
         case Relation::EndsWith:
           if (e.list) break;  // joined per member below
-          stop(e.from, {endedOf(e.to)}, sstar::RuleEvent::Ended, unless, a + " ends with " + b);
+          stop(e.from, {endedOf(e.to)}, sstar::RuleEvent::Ended, unless, cat(a, " ends with ", b));
           rule({endedOf(e.from)}, sstar::RuleEvent::Ended, sstar::RuleAction::Violation,
-               {endedOf(e.to)}, unless, a + " ends with " + b + ": " + a + " ended first", 0,
+               {endedOf(e.to)}, unless, cat(a, " ends with ", b, ": ", a, " ended first"), 0,
                sstar::RuleGuard::NotEnded);
           break;
         case Relation::EndsDuring:
           stop(e.from, {endedOf(e.to)}, sstar::RuleEvent::Ended, unless,
-               a + " ends during " + b);
+               cat(a, " ends during ", b));
           rule({endedOf(e.from)}, sstar::RuleEvent::Ended, sstar::RuleAction::Violation,
                {startedOf(e.to)}, unless,
-               a + " ends during " + b + ": " + a + " ended before " + b + " started", 0,
+               cat(a, " ends during ", b, ": ", a, " ended before ", b, " started"), 0,
                sstar::RuleGuard::NotStarted);
           break;
       }
@@ -314,46 +378,65 @@ class Planner {
   /// One join rule per target over all its FollowedBy predecessors; targets
   /// with the same predecessors share one rule (one dispatch instant).
   void followedBy() {
-    struct Key {
-      std::vector<std::string> sources;
-      double delay;
-      std::vector<std::string> unless;
-      bool operator<(const Key& o) const {
-        return std::tie(sources, delay, unless) < std::tie(o.sources, o.delay, o.unless);
-      }
-    };
-    std::map<Key, size_t> by_key;
+    // Targets are grouped by (the set of predecessors, the delay, the unless
+    // list). Two targets in one group have the same first predecessor, so the
+    // rules made so far are chained by theirs and a target is compared only
+    // with the rules of its own first predecessor (an instance made just
+    // before it, mostly: the lookup stays in cache, unlike a hash table of a
+    // million keys).
+    std::vector<uint32_t> head(plan_.instances.size(), kNone);  // by lowest source
+    std::vector<uint32_t> next;                                 // by rule, the chain
+    Ids sources, sorted, other;
     for (const Node& t : g_.nodes()) {
-      std::vector<std::string> sources;
+      sources.clear();
       double delay = 0;
-      for (uint32_t ei : t.in) {
+      for (uint32_t ei : g_.in(t.index)) {
         const ir::Edge& e = g_.edges()[ei];
         if (e.relation != Relation::FollowedBy) continue;
-        std::string s = endedOf(e.from);
+        const uint32_t s = endedOf(e.from);
         if (std::find(sources.begin(), sources.end(), s) == sources.end()) sources.push_back(s);
         delay = std::max(delay, e.delay);
       }
       if (sources.empty()) continue;
-      Key key{sources, delay, cancels(t.index)};
-      std::sort(key.sources.begin(), key.sources.end());
-      std::vector<std::string> targets = activation(t.index);
-      if (t.kind == NodeKind::End && t.parent != ir::kNoNode && stoppable_.count(t.parent)) {
+      Ids unless = cancels(t.index);
+      if (t.kind == NodeKind::End && t.parent != ir::kNoNode && stoppable_[t.parent]) {
         // A stopped group's End was activated by the stop: not again.
-        key.unless = merged(key.unless, {t.id});
+        unless = merged(std::move(unless), {instance_of_[t.index]});
       }
-      auto it = by_key.find(key);
-      if (it != by_key.end()) {
-        auto& r = plan_.rules[it->second];
-        r.targets = merged(r.targets, targets);
+      sorted = sources;
+      std::sort(sorted.begin(), sorted.end());
+      const uint32_t lowest = sorted.front();
+      uint32_t found = kNone;
+      for (uint32_t k = head[lowest]; k != kNone; k = next[k - first_rule_]) {
+        const PlanRule& r = plan_.rules[k];
+        if (r.delay != delay || r.unless_activated != unless || r.sources.size() != sorted.size())
+          continue;
+        other = r.sources;
+        std::sort(other.begin(), other.end());
+        if (other == sorted) {
+          found = k;
+          break;
+        }
+      }
+      if (found != kNone) {
+        auto& r = plan_.rules[found];
+        r.targets = merged(std::move(r.targets), activation(t.index));
         r.description += ", " + t.id;
         continue;
       }
       std::string description;
-      for (const auto& s : sources) description += (description.empty() ? "" : ", ") + s;
-      description += " ; " + t.id;
-      by_key[key] = plan_.rules.size();
-      rule(sources, sstar::RuleEvent::Ended, sstar::RuleAction::Activate, targets, key.unless,
-           description, delay);
+      for (uint32_t s : sources) {
+        if (!description.empty()) description += ", ";
+        description += id(s);
+      }
+      description += " ; ";
+      description += t.id;
+      const auto k = static_cast<uint32_t>(plan_.rules.size());
+      if (next.empty()) first_rule_ = k;
+      next.push_back(head[lowest]);
+      head[lowest] = k;
+      rule(sources, sstar::RuleEvent::Ended, sstar::RuleAction::Activate, activation(t.index),
+           std::move(unless), std::move(description), delay);
     }
   }
 
@@ -365,11 +448,11 @@ class Planner {
       if (e.relation == Relation::EndsWith && e.list) refs[e.from].push_back(e.to);
     }
     for (const auto& [c, ts] : refs) {
-      std::vector<std::string> sources;
-      std::vector<std::string> unless = cancels(c);
+      Ids sources;
+      Ids unless = cancels(c);
       for (NodeId t : ts) {
         sources.push_back(endedOf(t));
-        unless = merged(unless, cancels(t));
+        unless = merged(std::move(unless), cancels(t));
       }
       stop(c, sources, sstar::RuleEvent::Ended, unless,
            "(... " + node(c).id + "]: the list's terminating members ended");
@@ -380,8 +463,8 @@ class Planner {
   void whiles() {
     for (const Node& w : g_.nodes()) {
       if (w.kind != NodeKind::While) continue;
-      rule({node(w.finish).id}, sstar::RuleEvent::Ended, sstar::RuleAction::Stop, {w.id},
-           cancels(w.index), "while " + w.id + " ended");
+      rule({instance_of_[w.finish]}, sstar::RuleEvent::Ended, sstar::RuleAction::Stop,
+           {instance_of_[w.index]}, cancels(w.index), cat("while ", w.id, " ended"));
     }
   }
 
@@ -417,11 +500,10 @@ class Planner {
       i.behaviour = i.id;
       i.role = PlanInstance::Role::Default;
       i.reactive = false;  // runs when no mission does: stopped and resumed by the mission
-      std::string id = i.id;
-      add(std::move(i));
-      rule({node(g_.start).id}, sstar::RuleEvent::Started, sstar::RuleAction::Stop, {id}, {},
+      const uint32_t k = add(std::move(i));
+      rule({instance_of_[g_.start]}, sstar::RuleEvent::Started, sstar::RuleAction::Stop, {k}, {},
            "the mission starts: the default behaviour stops");
-      rule({node(g_.end).id}, sstar::RuleEvent::Ended, sstar::RuleAction::Activate, {id}, {},
+      rule({instance_of_[g_.end]}, sstar::RuleEvent::Ended, sstar::RuleAction::Activate, {k}, {},
            "the mission ended: the default behaviour resumes");
     }
     plan_.mission_start = node(g_.start).id;
@@ -432,9 +514,17 @@ class Planner {
   const Catalog& catalog_;
   const PlanOptions& options_;
   NetworkPlan plan_;
-  std::unordered_map<std::string, size_t> index_;
-  std::unordered_set<NodeId> stoppable_;
+  std::vector<uint32_t> instance_of_;  ///< by node: its instance (kNone for a Phase)
+  std::vector<uint32_t> cancel_of_;    ///< by node: its cancel marker, if stoppable
+  std::vector<uint8_t> stoppable_;     ///< by node
+  std::vector<uint32_t> seen_;         ///< by node: the stamp of the walk that saw it
+  uint32_t stamp_ = 0;
+  uint32_t first_rule_ = 0;  ///< the first rule followedBy() made
+  std::unordered_map<NodeId, Ids> cancels_inside_;
   std::set<std::string> mission_types_;
+  std::unordered_set<std::string_view> seen_types_;  ///< views of node names: the quick test
+  std::set<std::string> reps_;
+  const std::string* last_rep_ = nullptr;
 };
 
 }  // namespace
@@ -449,41 +539,53 @@ NetworkPlan planNetwork(const ir::Graph& graph, const Catalog& catalog,
 
 size_t removePseudoBehaviours(NetworkPlan& plan) {
   auto& rules = plan.rules;
+  const size_t n = plan.instances.size();
   std::vector<bool> dead(rules.size(), false);
-  std::unordered_map<std::string, std::vector<size_t>> producers, consumers;
-  std::unordered_set<std::string> pinned;  // named by a guard, stop or unless list
+  // By instance: the rules that activate it, the rules it is a source of,
+  // and whether a guard, stop or unless list names it (then it stays).
+  std::vector<std::vector<size_t>> producers(n), consumers(n);
+  std::vector<uint8_t> pinned(n, 0);
+  auto valid = [n](uint32_t k) { return k < n; };
   for (size_t k = 0; k < rules.size(); ++k) {
     const PlanRule& r = rules[k];
-    for (const auto& s : r.sources) consumers[s].push_back(k);
-    for (const auto& t : r.targets) {
+    for (uint32_t s : r.sources) {
+      if (valid(s)) consumers[s].push_back(k);
+    }
+    for (uint32_t t : r.targets) {
+      if (!valid(t)) continue;
       if (r.action == sstar::RuleAction::Activate) {
         producers[t].push_back(k);
       } else {
-        pinned.insert(t);
+        pinned[t] = 1;
       }
     }
-    for (const auto& u : r.unless_activated) pinned.insert(u);
+    for (uint32_t u : r.unless_activated) {
+      if (valid(u)) pinned[u] = 1;
+    }
   }
   auto live = [&](std::vector<size_t>& v) {
     v.erase(std::remove_if(v.begin(), v.end(), [&](size_t k) { return dead[k]; }), v.end());
     std::sort(v.begin(), v.end());
     v.erase(std::unique(v.begin(), v.end()), v.end());
   };
-  std::unordered_set<std::string> removed;
+  std::vector<uint8_t> removed(n, 0);
+  size_t removed_count = 0;
   bool changed = true;
   while (changed) {
     changed = false;
-    for (const auto& inst : plan.instances) {
-      if (inst.role != PlanInstance::Role::Pseudo || removed.count(inst.id)) continue;
+    for (uint32_t i = 0; i < n; ++i) {
+      const PlanInstance& inst = plan.instances[i];
+      if (inst.role != PlanInstance::Role::Pseudo || removed[i]) continue;
+      // The mission's Start and End (by id: a hand-built plan may repeat it).
       if (inst.id == plan.mission_start || inst.id == plan.mission_end) continue;
-      if (pinned.count(inst.id)) continue;
-      auto& prod = producers[inst.id];
-      auto& cons = consumers[inst.id];
+      if (pinned[i]) continue;
+      auto& prod = producers[i];
+      auto& cons = consumers[i];
       live(prod);
       live(cons);
       if (prod.size() != 1) continue;
       const PlanRule a = rules[prod.front()];
-      if (std::find(a.sources.begin(), a.sources.end(), inst.id) != a.sources.end()) continue;
+      if (std::find(a.sources.begin(), a.sources.end(), i) != a.sources.end()) continue;
       // Every consumer must be expressible without the relay.
       bool ok = true;
       for (size_t c : cons) {
@@ -504,43 +606,61 @@ size_t removePseudoBehaviours(NetworkPlan& plan) {
           r.sources = a.sources;
           r.event = a.event;
           r.delay += a.delay;
-          for (const auto& u : a.unless_activated) {
+          for (uint32_t u : a.unless_activated) {
             if (std::find(r.unless_activated.begin(), r.unless_activated.end(), u) ==
                 r.unless_activated.end())
               r.unless_activated.push_back(u);
           }
         } else {
-          std::vector<std::string> sources;
-          for (const auto& s : r.sources) {
-            if (s != inst.id) sources.push_back(s);
+          std::vector<uint32_t> sources;
+          for (uint32_t s : r.sources) {
+            if (s != i) sources.push_back(s);
           }
-          for (const auto& s : a.sources) {
+          for (uint32_t s : a.sources) {
             if (std::find(sources.begin(), sources.end(), s) == sources.end())
               sources.push_back(s);
           }
           r.sources = std::move(sources);
         }
-        for (const auto& s : r.sources) consumers[s].push_back(c);
+        for (uint32_t s : r.sources) {
+          if (valid(s)) consumers[s].push_back(c);
+        }
       }
       PlanRule& ar = rules[prod.front()];
-      ar.targets.erase(std::remove(ar.targets.begin(), ar.targets.end(), inst.id),
-                       ar.targets.end());
+      ar.targets.erase(std::remove(ar.targets.begin(), ar.targets.end(), i), ar.targets.end());
       if (ar.targets.empty()) dead[prod.front()] = true;
       cons.clear();
       prod.clear();
-      removed.insert(inst.id);
+      removed[i] = 1;
+      ++removed_count;
       changed = true;
     }
   }
   std::vector<PlanRule> kept;
+  kept.reserve(rules.size());
   for (size_t k = 0; k < rules.size(); ++k) {
     if (!dead[k]) kept.push_back(std::move(rules[k]));
   }
   rules = std::move(kept);
-  plan.instances.erase(std::remove_if(plan.instances.begin(), plan.instances.end(),
-                                      [&](const PlanInstance& i) { return removed.count(i.id); }),
-                       plan.instances.end());
-  return removed.size();
+  if (removed_count == 0) return 0;
+  // The instances left move down: renumber what the rules name.
+  std::vector<uint32_t> renumber(n, 0xffffffffu);
+  std::vector<PlanInstance> instances;
+  instances.reserve(n - removed_count);
+  for (uint32_t i = 0; i < n; ++i) {
+    if (removed[i]) continue;
+    renumber[i] = static_cast<uint32_t>(instances.size());
+    instances.push_back(std::move(plan.instances[i]));
+  }
+  plan.instances = std::move(instances);
+  for (PlanRule& r : rules) {
+    for (auto* list : {&r.sources, &r.targets, &r.unless_activated}) {
+      for (uint32_t& k : *list) {
+        if (valid(k)) k = renumber[k];
+      }
+    }
+  }
+  return removed_count;
 }
 
 // --- instantiation -------------------------------------------------------------
@@ -594,7 +714,10 @@ sstar::PredicatePtr toPredicate(const ir::Expr& e, sstar::Network& net, const st
 
 Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
   Instantiated out;
-  std::unordered_map<std::string, sstar::BehaviourInstance*> by_id;
+  out.instances.reserve(plan.instances.size());
+  net.reserve(plan.instances.size(), plan.rules.size());
+  // The representations arguments bind: a mission names a few, many times.
+  std::unordered_map<std::string_view, std::shared_ptr<sstar::Representation>> reps;
   for (const auto& pi : plan.instances) {
     sstar::InstanceConfig cfg;
     cfg.id = pi.id;
@@ -603,43 +726,53 @@ Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
     if (pi.period) cfg.period = sstar::seconds(*pi.period);
     cfg.incompatible_types = pi.incompatible_types;
     cfg.incompatible_instances = pi.incompatible_instances;
+    // Only the lists that hold something: a missing list is all defaults
+    // (InstanceConfig), and most instances have only numbers or only
+    // bindings, so this saves a vector per instance.
+    bool bindings = false, numbers = false;
+    for (const auto& a : pi.arguments) {
+      if (a && a->number) numbers = true;
+      if (a && !a->number) bindings = true;
+    }
+    if (bindings) cfg.arguments.reserve(pi.arguments.size());
+    if (numbers) cfg.numbers.reserve(pi.arguments.size());
     for (size_t k = 0; k < pi.arguments.size(); ++k) {
       const auto& a = pi.arguments[k];
-      if (!a) {
-        cfg.arguments.emplace_back(std::nullopt);
-        cfg.numbers.emplace_back(std::nullopt);
+      if (!a || a->number) {
+        if (bindings) cfg.arguments.emplace_back(std::nullopt);
+        if (numbers) cfg.numbers.emplace_back(a ? a->number : std::nullopt);
         continue;
       }
-      if (a->number) {
-        cfg.arguments.emplace_back(std::nullopt);
-        cfg.numbers.emplace_back(*a->number);
-        continue;
+      auto known = reps.find(a->representation);
+      if (known == reps.end()) {
+        auto rep = net.representation(a->representation);
+        if (!rep) {
+          throw sstar::ConfigError("instance '" + pi.id + "': representation '" +
+                                   a->representation + "' is not in the network");
+        }
+        known = reps.emplace(a->representation, std::move(rep)).first;
       }
-      auto rep = net.representation(a->representation);
-      if (!rep) {
-        throw sstar::ConfigError("instance '" + pi.id + "': representation '" +
-                                 a->representation + "' is not in the network");
-      }
-      cfg.arguments.emplace_back(sstar::Binding{rep, a->field});
-      cfg.numbers.emplace_back(std::nullopt);
+      cfg.arguments.emplace_back(sstar::Binding{known->second, a->field});
+      if (numbers) cfg.numbers.emplace_back(std::nullopt);
     }
     if (pi.predicate) cfg.predicate = toPredicate(*pi.predicate, net, pi.id);
-    sstar::BehaviourInstance& inst = net.addInstance(pi.behaviour, cfg);
-    by_id[pi.id] = &inst;
+    sstar::BehaviourInstance& inst = net.addInstance(pi.behaviour, std::move(cfg));
     out.instances.push_back(&inst);
   }
-  auto lookup = [&](const std::string& id, const PlanRule& r) {
-    auto it = by_id.find(id);
-    if (it == by_id.end())
-      throw sstar::ConfigError("rule '" + r.description + "' names '" + id +
-                               "', which the plan does not create");
-    return it->second;
+  auto lookup = [&](uint32_t k, const PlanRule& r) {
+    if (k >= out.instances.size())
+      throw sstar::ConfigError("rule '" + r.description + "' names instance " + std::to_string(k) +
+                               ", which the plan does not create");
+    return out.instances[k];
   };
   for (const auto& r : plan.rules) {
     sstar::TemporalRule t;
-    for (const auto& s : r.sources) t.sources.push_back(lookup(s, r));
-    for (const auto& s : r.targets) t.targets.push_back(lookup(s, r));
-    for (const auto& s : r.unless_activated) t.unless_activated.push_back(lookup(s, r));
+    t.sources.reserve(r.sources.size());
+    t.targets.reserve(r.targets.size());
+    t.unless_activated.reserve(r.unless_activated.size());
+    for (uint32_t k : r.sources) t.sources.push_back(lookup(k, r));
+    for (uint32_t k : r.targets) t.targets.push_back(lookup(k, r));
+    for (uint32_t k : r.unless_activated) t.unless_activated.push_back(lookup(k, r));
     t.event = r.event;
     t.action = r.action;
     t.delay = sstar::seconds(r.delay);
@@ -647,8 +780,14 @@ Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
     t.description = r.description;
     net.addRule(std::move(t));
   }
-  out.start = by_id.count(plan.mission_start) ? by_id[plan.mission_start] : nullptr;
-  out.end = by_id.count(plan.mission_end) ? by_id[plan.mission_end] : nullptr;
+  // The mission's Start and End, by id (the network has made sure ids are
+  // unique); they are the first instances of a planned mission.
+  for (size_t k = 0; k < out.instances.size(); ++k) {
+    const std::string& id = plan.instances[k].id;
+    if (out.start == nullptr && id == plan.mission_start) out.start = out.instances[k];
+    if (out.end == nullptr && id == plan.mission_end) out.end = out.instances[k];
+    if (out.start != nullptr && out.end != nullptr) break;
+  }
   return out;
 }
 

@@ -5,11 +5,26 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <memory>
 #include <unordered_set>
 
 namespace sstar::mission {
 
 namespace ast {
+
+void* Arena::grow(size_t size, size_t align) {
+  // Chunks grow with the tree (up to 1 MiB, below malloc's mmap threshold, so
+  // a long-running process reuses them); a node bigger than that gets its own.
+  size_t chunk = std::min<size_t>(size_t{1} << 20, std::max<size_t>(4096, bytes_ / 2));
+  chunk = std::max(chunk, size + align);
+  chunks_.emplace_back(new char[chunk]);  // not zeroed: every node is constructed in it
+  bytes_ += chunk;
+  at_ = chunks_.back().get();
+  end_ = at_ + chunk;
+  const uintptr_t at = (reinterpret_cast<uintptr_t>(at_) + align - 1) & ~(uintptr_t{align} - 1);
+  at_ = reinterpret_cast<char*>(at + size);
+  return reinterpret_cast<void*>(at);
+}
 
 std::string Name::text() const {
   std::string out;
@@ -94,30 +109,111 @@ Predicate::Op comparisonOp(TokenKind k) {
   }
 }
 
+/// The parser's tokens: a vector's, or pulled from a Lexer as the parser
+/// needs them. Pulled tokens live in chunks that are recycled once the
+/// parser is a whole chunk past them, so a big mission's tokens never exist
+/// all at once, while a reference to a token the parser has just read stays
+/// valid until it has read hundreds more.
+class TokenBuffer {
+ public:
+  /// `tokens` must end with EndOfFile.
+  explicit TokenBuffer(const std::vector<Token>& tokens)
+      : vector_(tokens.data()), size_(tokens.size()) {}
+  explicit TokenBuffer(Lexer& lexer) : lexer_(&lexer) {}
+  TokenBuffer(const TokenBuffer&) = delete;
+  TokenBuffer& operator=(const TokenBuffer&) = delete;
+
+  /// Token k; past the end, the EndOfFile token.
+  const Token& at(size_t k) {
+    if (vector_ != nullptr) return vector_[std::min(k, size_ - 1)];
+    if (k >= end_) {
+      if (!pull(k)) k = end_ - 1;  // the EndOfFile token
+    }
+    return chunks_[k >> kShift][k & kMask];
+  }
+  /// Whether token k is the last one (the parser never moves past it).
+  bool last(size_t k) {
+    if (vector_ != nullptr) return k + 1 >= size_;
+    if (k + 1 >= end_) pull(k + 1);
+    return k + 1 >= end_;
+  }
+  /// The parser is at token k and never looks back more than one token:
+  /// chunks wholly before the one before k's can be reused.
+  void release(size_t k) {
+    if (vector_ != nullptr) return;
+    const size_t keep = (k >> kShift) == 0 ? 0 : (k >> kShift) - 1;
+    while (first_live_ < keep) {
+      free_.push_back(std::move(chunks_[first_live_]));
+      ++first_live_;
+    }
+  }
+  /// Lexes the rest of the text, so that the lexer reports every problem
+  /// even where the parser stopped reading.
+  void drain() {
+    if (lexer_ == nullptr || eof_) return;
+    Token t;
+    do {
+      lexer_->next(t);
+    } while (t.kind != TokenKind::EndOfFile);
+    eof_ = true;
+  }
+
+ private:
+  static constexpr size_t kShift = 8;
+  static constexpr size_t kChunk = size_t{1} << kShift;
+  static constexpr size_t kMask = kChunk - 1;
+
+  /// Lexes up to token k; false if the text ends before it.
+  bool pull(size_t k) {
+    while (end_ <= k) {
+      if (eof_) return false;
+      if ((end_ & kMask) == 0) {
+        if (free_.empty()) {
+          chunks_.push_back(std::make_unique<Token[]>(kChunk));
+        } else {
+          chunks_.push_back(std::move(free_.back()));
+          free_.pop_back();
+        }
+      }
+      Token& t = chunks_[end_ >> kShift][end_ & kMask];
+      lexer_->next(t);
+      ++end_;
+      if (t.kind == TokenKind::EndOfFile) eof_ = true;
+    }
+    return true;
+  }
+
+  const Token* vector_ = nullptr;
+  size_t size_ = 0;
+  Lexer* lexer_ = nullptr;
+  std::vector<std::unique_ptr<Token[]>> chunks_;  ///< by chunk number; null once reused
+  std::vector<std::unique_ptr<Token[]>> free_;
+  size_t first_live_ = 0;
+  size_t end_ = 0;  ///< tokens pulled so far
+  bool eof_ = false;
+};
+
 class Parser {
  public:
-  Parser(const std::vector<Token>& tokens, Diagnostics& diags, const ParserLimits& limits)
-      : toks_(tokens), diags_(diags), limits_(limits) {
-    if (toks_.empty() || toks_.back().kind != TokenKind::EndOfFile) {
-      eof_.kind = TokenKind::EndOfFile;
-      uint32_t end = toks_.empty() ? 0 : toks_.back().span.end;
-      eof_.span = Span{end, end};
-      owned_ = toks_;
-      owned_.push_back(eof_);
-      tokens_ = &owned_;
-    } else {
-      tokens_ = &toks_;
-    }
-    // Every name the file defines, wherever: a bare word that is one of them
-    // is a phase or while use, which is how `WHERE_AM_I MAKE_PANORAMA` is
-    // told apart from a multi-word behaviour name.
-    const auto& t = *tokens_;
-    for (size_t k = 0; k + 1 < t.size(); ++k) {
-      if ((t[k].kind == TokenKind::KwPhase || t[k].kind == TokenKind::KwWhile) &&
-          t[k + 1].kind == TokenKind::Identifier) {
-        defined_.insert(t[k + 1].text);
-      }
-    }
+  /// `tokens` ends with EndOfFile. `prescan`, if set, is lexed again (without
+  /// diagnostics) the first time the parser needs the names the file defines.
+  Parser(TokenBuffer& tokens, const SourceFile* prescan, const LexerLimits& lexer,
+         Diagnostics& diags, const ParserLimits& limits)
+      : toks_(tokens),
+        prescan_(prescan),
+        lexer_limits_(lexer),
+        diags_(diags),
+        limits_(limits),
+        arena_(std::make_shared<Arena>()) {}
+
+  /// The whole file, with the arena and counts the tree needs.
+  Mission parse() {
+    Mission m = mission();
+    m.arena = arena_;
+    m.calls = calls_;
+    m.elements = elements_;
+    m.definitions = definitions_;
+    return m;
   }
 
   Mission mission() {
@@ -177,15 +273,15 @@ class Parser {
 
  private:
   // --- tokens ---------------------------------------------------------------
-  const Token& tok(size_t k) const {
-    const auto& t = *tokens_;
-    return t[std::min(k, t.size() - 1)];
-  }
+  const Token& tok(size_t k) const { return toks_.at(k); }
   const Token& peek(size_t ahead = 0) const { return tok(pos_ + ahead); }
   bool at(TokenKind k) const { return peek().kind == k; }
   const Token& advance() {
     const Token& t = peek();
-    if (pos_ + 1 < tokens_->size()) ++pos_;
+    if (!toks_.last(pos_)) {
+      ++pos_;
+      toks_.release(pos_);
+    }
     return t;
   }
   bool accept(TokenKind k) {
@@ -293,6 +389,7 @@ class Parser {
   Sequence sequence(TokenKind stop) {
     Sequence seq;
     seq.span = Span{peek().span.begin, peek().span.begin};
+    const size_t base = element_stack_.size();
     const Element* previous = nullptr;
     bool need_separator = false;
     bool semicolon = false;
@@ -335,9 +432,10 @@ class Parser {
       e->after_semicolon = semicolon;
       semicolon = false;
       seq.span.end = e->span.end;
-      seq.items.push_back(std::move(e));
-      previous = seq.items.back().get();
+      element_stack_.push_back(e);
+      previous = e;
     }
+    seq.items = takeElements(base);
     return seq;
   }
 
@@ -361,7 +459,7 @@ class Parser {
           where = where.to(advance().span);
           if (at(TokenKind::Number)) {
             const Token& n = advance();
-            delay = Number{n.number, std::string(n.unit), n.span, n.unit_span};
+            delay = Number{n.number, n.unit, n.span, n.unit_span};
           }
           return Connector::StartsAfter;
         }
@@ -409,21 +507,49 @@ class Parser {
       }
       ElementPtr rhs = atom();
       if (!rhs) return lhs;
-      auto bin = std::make_unique<Element>();
+      Element* bin = newElement();
       bin->kind = Element::Kind::Binary;
       bin->connector = *c;
       bin->connector_span = where;
       bin->delay = delay;
       bin->span = lhs->span.to(rhs->span);
-      bin->items.push_back(std::move(lhs));
-      bin->items.push_back(std::move(rhs));
-      lhs = std::move(bin);
+      ElementPtr both[] = {lhs, rhs};
+      bin->items = List<ElementPtr>(arena_->copy(both, 2), 2);
+      lhs = bin;
     }
     return lhs;
   }
 
-  bool isDefinedName(const Token& t) const {
-    return t.kind == TokenKind::Identifier && defined_.count(t.text) != 0;
+  bool isDefinedName(const Token& t) {
+    if (t.kind != TokenKind::Identifier) return false;
+    if (!prescanned_) prescanDefinitions();
+    return defined_.count(t.text) != 0;
+  }
+
+  /// Every name the file defines, wherever: a bare word that is one of them
+  /// is a phase or while use, which is how `WHERE_AM_I MAKE_PANORAMA` is
+  /// told apart from a multi-word behaviour name. Only a name followed by
+  /// another name needs this, so a streamed file is lexed a second time
+  /// (quietly: the first pass reports its problems) only when one does.
+  void prescanDefinitions() {
+    prescanned_ = true;
+    auto note = [&](const Token& before, const Token& t) {
+      if ((before.kind == TokenKind::KwPhase || before.kind == TokenKind::KwWhile) &&
+          t.kind == TokenKind::Identifier) {
+        defined_.insert(t.text);
+      }
+    };
+    if (prescan_ == nullptr) {
+      for (size_t k = 0; !toks_.last(k); ++k) note(toks_.at(k), toks_.at(k + 1));
+      return;
+    }
+    Lexer lx(*prescan_, nullptr, lexer_limits_);
+    Token before = lx.next();
+    while (before.kind != TokenKind::EndOfFile) {
+      Token t = lx.next();
+      note(before, t);
+      before = t;
+    }
   }
 
   /// Words of a name, up to (not including) '(' or a non-name token. A known
@@ -431,39 +557,46 @@ class Parser {
   Name words() {
     Name n;
     n.span = peek().span;
+    word_stack_.clear();
     while (at(TokenKind::Identifier)) {
-      if (!n.words.empty() && isDefinedName(peek()) && peek(1).kind != TokenKind::LParen) break;
+      if (!word_stack_.empty() && peek(1).kind != TokenKind::LParen && isDefinedName(peek())) break;
       const Token& w = advance();
-      n.words.emplace_back(w.text);
+      word_stack_.push_back(w.text);
       n.span = n.span.to(w.span);
     }
+    n.words = List<std::string_view>(arena_->copy(word_stack_.data(), word_stack_.size()),
+                                     word_stack_.size());
     return n;
   }
 
   ElementPtr atom() {
     Depth depth(*this);
     if (!depth.ok()) return nullptr;
-    auto e = std::make_unique<Element>();
+    Element* e = newElement();
     switch (peek().kind) {
       case TokenKind::Identifier: {
-        if (isDefinedName(peek()) && peek(1).kind != TokenKind::LParen) {
+        // A name not followed by '(' or another name is a use whether or
+        // not the file defines it (the elaborator says what it is), so the
+        // table of defined names is consulted only before another name.
+        if (peek(1).kind != TokenKind::LParen &&
+            (peek(1).kind != TokenKind::Identifier || isDefinedName(peek()))) {
           e->kind = Element::Kind::Use;
           const Token& w = advance();
-          e->use.words = {std::string(w.text)};
+          e->use.words = oneWord(w.text);
           e->use.span = e->span = w.span;
           return e;
         }
         Name name = words();
         if (at(TokenKind::LParen)) {
           e->kind = Element::Kind::Call;
-          e->call = call(std::move(name));
+          e->call = call(name);
           e->span = e->call.span;
           return e;
         }
         if (name.words.size() == 1) {
           // Not a name the file defines: the elaborator says what it may be.
           e->kind = Element::Kind::Use;
-          e->use = std::move(name);
+          e->use = name;
           e->span = e->use.span;
           return e;
         }
@@ -473,7 +606,8 @@ class Parser {
                           "a behaviour call needs an argument list, even an empty one: '" +
                               name.text() + "()'; a phase or while use is one word");
         e->kind = Element::Kind::Call;
-        e->call.name = std::move(name);
+        e->call.name = name;
+        e->call.index = calls_++;
         e->call.span = e->call.name.span;
         e->call.close = Span::at(e->call.span.end);
         e->span = e->call.span;
@@ -503,9 +637,11 @@ class Parser {
     }
   }
 
-  Call call(Name name) {
+  Call call(const Name& name) {
     Call c;
-    c.name = std::move(name);
+    c.name = name;
+    c.index = calls_++;
+    const size_t base = arg_stack_.size();
     Span open = advance().span;  // '('
     c.span = c.name.span.to(open);
     if (at(TokenKind::RParen)) {
@@ -522,7 +658,7 @@ class Parser {
         const Token& n = advance();
         a.kind = Arg::Kind::Number;
         a.span = n.span;
-        a.number = Number{n.number, std::string(n.unit), n.span, n.unit_span};
+        a.number = Number{n.number, n.unit, n.span, n.unit_span};
       } else if (at(TokenKind::Identifier)) {
         a = nameArg();
       } else {
@@ -531,16 +667,19 @@ class Parser {
                                       "symbol), ',' or ')', found " +
                                           found());
         Diagnostics::note(d, open, "the arguments of '" + c.name.text() + "' start here");
+        c.args = takeArgs(base);
         recoverToParen(c);
         return c;
       }
-      c.args.push_back(std::move(a));
+      arg_stack_.push_back(a);
       if (accept(TokenKind::Comma)) continue;
       if (at(TokenKind::RParen)) {
+        c.args = takeArgs(base);
         c.close = advance().span;
         c.span = c.span.to(c.close);
         return c;
       }
+      c.args = takeArgs(base);
       Diagnostic& d = error(peek().span, "expected ',' or ')' after argument " +
                                                     std::to_string(c.args.size()) + " of '" +
                                                     c.name.text() + "', found " + found());
@@ -568,13 +707,13 @@ class Parser {
     Arg a;
     a.kind = Arg::Kind::Name;
     const Token& w = advance();
-    a.name.words = {std::string(w.text)};
+    a.name.words = oneWord(w.text);
     a.name.span = a.span = w.span;
     if (at(TokenKind::Dot)) {
       Span dot = advance().span;
       if (at(TokenKind::Identifier)) {
         const Token& f = advance();
-        a.field = std::string(f.text);
+        a.field = f.text;
         a.field_span = f.span;
         a.span = a.span.to(f.span);
       } else {
@@ -588,8 +727,9 @@ class Parser {
   ElementPtr list(Element::Kind kind, TokenKind close) {
     Depth depth(*this);
     if (!depth.ok()) return nullptr;
-    auto e = std::make_unique<Element>();
+    Element* e = newElement();
     e->kind = kind;
+    const size_t base = element_stack_.size();
     const Token& open_tok = advance();
     e->open = open_tok.span;
     e->span = open_tok.span;
@@ -599,10 +739,13 @@ class Parser {
     const char* closer = close == TokenKind::RParen ? "')'" : "']'";
     TokenKind wrong = close == TokenKind::RParen ? TokenKind::RBracket : TokenKind::RParen;
     for (;;) {
-      if (aborted_) return e;
+      if (aborted_) {
+        e->items = takeElements(base);
+        return e;
+      }
       if (at(close) || at(wrong)) {
-        if (e->items.empty()) error(peek().span, std::string(article) + shape +
-                                                     " needs at least one member");
+        if (element_stack_.size() == base)
+          error(peek().span, std::string(article) + shape + " needs at least one member");
         break;
       }
       if (!startsElement(peek().kind)) {
@@ -613,7 +756,7 @@ class Parser {
       }
       ElementPtr item = chain();
       if (!item) break;
-      e->items.push_back(std::move(item));
+      element_stack_.push_back(item);
       if (accept(TokenKind::Comma)) continue;
       if (at(close) || at(wrong)) break;
       Diagnostic& d = error(afterPrevious(), std::string("expected ',' or ") + closer +
@@ -622,6 +765,7 @@ class Parser {
                                         (kind == Element::Kind::StartList ? "[" : "(") + "'");
       break;
     }
+    e->items = takeElements(base);
     if (aborted_) return e;
     if (at(close)) {
       e->close = advance().span;
@@ -677,7 +821,7 @@ class Parser {
       return false;
     }
     const Token& w = advance();
-    name.words = {std::string(w.text)};
+    name.words = oneWord(w.text);
     name.span = w.span;
     if (at(TokenKind::Identifier)) {
       error(peek().span, std::string("a ") + what + " name is one word; found '" +
@@ -688,10 +832,11 @@ class Parser {
     return true;
   }
 
-  std::unique_ptr<PhaseDef> phase() {
+  PhaseDef* phase() {
     Depth depth(*this);
     if (!depth.ok()) return nullptr;
-    auto p = std::make_unique<PhaseDef>();
+    PhaseDef* p = arena_->make<PhaseDef>();
+    p->index = definitions_++;
     Span kw = advance().span;
     if (!definitionName("phase", p->name)) {
       skipStatement();
@@ -705,10 +850,11 @@ class Parser {
     return p;
   }
 
-  std::unique_ptr<WhileDef> whileBlock() {
+  WhileDef* whileBlock() {
     Depth depth(*this);
     if (!depth.ok()) return nullptr;
-    auto w = std::make_unique<WhileDef>();
+    WhileDef* w = arena_->make<WhileDef>();
+    w->index = definitions_++;
     Span kw = advance().span;
     if (!definitionName("while", w->name)) {
       skipStatement();
@@ -747,7 +893,7 @@ class Parser {
                      next == TokenKind::KwAnd || next == TokenKind::KwOr;
       if (!operand) {
         const Token& n = advance();
-        c.period = Number{n.number, std::string(n.unit), n.span, n.unit_span};
+        c.period = Number{n.number, n.unit, n.span, n.unit_span};
       }
     }
     bool quiet = false;  // an error inside already said what is wrong
@@ -755,7 +901,7 @@ class Parser {
       PredicatePtr p = orExpr();
       if (aborted_) return;
       if (p) {
-        split(std::move(p), c);
+        split(p, c);
       } else {
         quiet = true;
       }
@@ -791,35 +937,33 @@ class Parser {
   /// is the boolean predicate.
   void split(PredicatePtr p, EnsureClause& c) {
     std::vector<PredicatePtr> conjuncts;
-    flatten(std::move(p), conjuncts);
+    flatten(p, conjuncts);
     std::vector<PredicatePtr> rest;
-    for (auto& q : conjuncts) {
+    std::vector<EnsureBehaviour> behaviours;
+    for (PredicatePtr q : conjuncts) {
       if (q->kind == Predicate::Kind::Behaviour) {
-        c.behaviours.push_back(std::move(*q->behaviour));
+        behaviours.push_back(*q->behaviour);
       } else {
         rejectNestedBehaviours(*q);
-        rest.push_back(std::move(q));
+        rest.push_back(q);
       }
     }
-    for (auto& q : rest) {
+    c.behaviours = List<EnsureBehaviour>(arena_->copy(behaviours.data(), behaviours.size()),
+                                         behaviours.size());
+    for (PredicatePtr q : rest) {
       if (!c.predicate) {
-        c.predicate = std::move(q);
+        c.predicate = q;
         continue;
       }
-      auto both = std::make_unique<Predicate>();
-      both->kind = Predicate::Kind::And;
-      both->span = c.predicate->span.to(q->span);
-      both->children.push_back(std::move(c.predicate));
-      both->children.push_back(std::move(q));
-      c.predicate = std::move(both);
+      c.predicate = binary(Predicate::Kind::And, c.predicate, q);
     }
   }
   static void flatten(PredicatePtr p, std::vector<PredicatePtr>& out) {
     if (p->kind == Predicate::Kind::And) {
-      for (auto& ch : p->children) flatten(std::move(ch), out);
+      for (PredicatePtr ch : p->children) flatten(ch, out);
       return;
     }
-    out.push_back(std::move(p));
+    out.push_back(p);
   }
   void rejectNestedBehaviours(const Predicate& p) {
     if (p.kind == Predicate::Kind::Behaviour) {
@@ -832,11 +976,11 @@ class Parser {
   }
 
   PredicatePtr binary(Predicate::Kind kind, PredicatePtr lhs, PredicatePtr rhs) {
-    auto p = std::make_unique<Predicate>();
+    Predicate* p = arena_->make<Predicate>();
     p->kind = kind;
     p->span = lhs->span.to(rhs->span);
-    p->children.push_back(std::move(lhs));
-    p->children.push_back(std::move(rhs));
+    PredicatePtr both[] = {lhs, rhs};
+    p->children = List<PredicatePtr>(arena_->copy(both, 2), 2);
     return p;
   }
 
@@ -848,7 +992,7 @@ class Parser {
       advance();
       PredicatePtr rhs = andExpr();
       if (!rhs) return nullptr;
-      lhs = binary(Predicate::Kind::Or, std::move(lhs), std::move(rhs));
+      lhs = binary(Predicate::Kind::Or, lhs, rhs);
     }
     return lhs;
   }
@@ -859,15 +1003,15 @@ class Parser {
       advance();
       PredicatePtr rhs = unary();
       if (!rhs) return nullptr;
-      lhs = binary(Predicate::Kind::And, std::move(lhs), std::move(rhs));
+      lhs = binary(Predicate::Kind::And, lhs, rhs);
     }
     return lhs;
   }
 
   PredicatePtr behaviourTerm(Span bang, bool prohibited) {
-    auto p = std::make_unique<Predicate>();
+    Predicate* p = arena_->make<Predicate>();
     p->kind = Predicate::Kind::Behaviour;
-    p->behaviour = std::make_unique<EnsureBehaviour>();
+    p->behaviour = arena_->make<EnsureBehaviour>();
     Name name = words();
     if (!at(TokenKind::LParen)) {
       Diagnostic& d = error(afterPrevious(), "expected '(' after '" + name.text() +
@@ -876,7 +1020,7 @@ class Parser {
                         "an ensure behaviour is a call, e.g. '" + name.text() + "()'");
       return nullptr;
     }
-    p->behaviour->call = call(std::move(name));
+    p->behaviour->call = call(name);
     p->behaviour->prohibited = prohibited;
     p->behaviour->span = prohibited ? bang.to(p->behaviour->call.span) : p->behaviour->call.span;
     p->span = p->behaviour->span;
@@ -884,13 +1028,13 @@ class Parser {
   }
 
   PredicatePtr operand() {
-    auto p = std::make_unique<Predicate>();
+    Predicate* p = arena_->make<Predicate>();
     p->kind = Predicate::Kind::Operand;
     if (at(TokenKind::Number)) {
       const Token& n = advance();
       p->operand.kind = Arg::Kind::Number;
       p->operand.span = n.span;
-      p->operand.number = Number{n.number, std::string(n.unit), n.span, n.unit_span};
+      p->operand.number = Number{n.number, n.unit, n.span, n.unit_span};
     } else if (at(TokenKind::Identifier)) {
       p->operand = nameArg();
     } else {
@@ -914,10 +1058,10 @@ class Parser {
           return behaviourTerm(bang, true);
         PredicatePtr inner = unary();
         if (!inner) return nullptr;
-        auto p = std::make_unique<Predicate>();
+        Predicate* p = arena_->make<Predicate>();
         p->kind = Predicate::Kind::Not;
         p->span = bang.to(inner->span);
-        p->children.push_back(std::move(inner));
+        p->children = List<PredicatePtr>(arena_->copy(&inner, 1), 1);
         return p;
       }
       case TokenKind::LParen: {
@@ -944,7 +1088,7 @@ class Parser {
         const Token& op = advance();
         PredicatePtr rhs = operand();
         if (!rhs) return nullptr;
-        auto p = binary(Predicate::Kind::Compare, std::move(lhs), std::move(rhs));
+        auto p = binary(Predicate::Kind::Compare, lhs, rhs);
         p->op = comparisonOp(op.kind);
         p->op_span = op.span;
         if (isComparison(peek().kind)) {
@@ -964,10 +1108,10 @@ class Parser {
     }
   }
 
-  const std::vector<Token>& toks_;
-  std::vector<Token> owned_;
-  const std::vector<Token>* tokens_ = nullptr;
-  Token eof_;
+  TokenBuffer& toks_;
+  const SourceFile* prescan_;
+  LexerLimits lexer_limits_;
+  bool prescanned_ = false;
   Diagnostics& diags_;
   ParserLimits limits_;
   size_t pos_ = 0;
@@ -975,20 +1119,75 @@ class Parser {
   bool aborted_ = false;
   Diagnostic discarded_;
   std::unordered_set<std::string_view> defined_;  // views into the source text
+
+  // The tree: its arena, the numbering of its nodes, and the lists being
+  // read (a list's members go on a stack until it is complete, then into
+  // the arena, so nested lists need no vector each).
+  std::shared_ptr<Arena> arena_;
+  uint32_t calls_ = 0, elements_ = 0, definitions_ = 0;
+  std::vector<ElementPtr> element_stack_;
+  std::vector<Arg> arg_stack_;
+  std::vector<std::string_view> word_stack_;
+
+  Element* newElement() {
+    Element* e = arena_->make<Element>();
+    e->index = elements_++;
+    return e;
+  }
+  List<ElementPtr> takeElements(size_t base) {
+    const size_t n = element_stack_.size() - base;
+    List<ElementPtr> list(arena_->copy(element_stack_.data() + base, n), n);
+    element_stack_.resize(base);
+    return list;
+  }
+  List<Arg> takeArgs(size_t base) {
+    const size_t n = arg_stack_.size() - base;
+    List<Arg> list(arena_->copy(arg_stack_.data() + base, n), n);
+    arg_stack_.resize(base);
+    return list;
+  }
+  List<std::string_view> oneWord(std::string_view w) {
+    return List<std::string_view>(arena_->copy(&w, 1), 1);
+  }
 };
 
 }  // namespace
 
 ast::Mission parse(const std::vector<Token>& tokens, Diagnostics& diags,
                    const ParserLimits& limits) {
-  Parser p(tokens, diags, limits);
-  return p.mission();
+  if (tokens.empty() || tokens.back().kind != TokenKind::EndOfFile) {
+    std::vector<Token> owned = tokens;
+    Token eof;
+    eof.kind = TokenKind::EndOfFile;
+    const uint32_t end = tokens.empty() ? 0 : tokens.back().span.end;
+    eof.span = Span{end, end};
+    owned.push_back(eof);
+    return parse(owned, diags, limits);
+  }
+  TokenBuffer buffer(tokens);
+  Parser p(buffer, nullptr, LexerLimits{}, diags, limits);
+  return p.parse();
 }
 
 ast::Mission parse(const SourceFile& source, Diagnostics& diags, const LexerLimits& lexer,
-                   const ParserLimits& parser) {
-  std::vector<Token> tokens = lex(source, diags, lexer);
-  return parse(tokens, diags, parser);
+                   const ParserLimits& parser, size_t* tokens) {
+  // The lexer's problems come before the parser's, as when the whole text is
+  // lexed first: each reports into its own list while the parser pulls
+  // tokens, and the two are added to `diags` in that order at the end.
+  Diagnostics lexed(source, diags.maxErrors());
+  Diagnostics parsed(source, diags.maxErrors());
+  Lexer lx(source, &lexed, lexer);
+  ast::Mission m;
+  {
+    TokenBuffer buffer(lx);
+    Parser p(buffer, &source, lexer, parsed, parser);
+    m = p.parse();
+    buffer.drain();
+  }
+  if (tokens != nullptr) *tokens = lx.count();
+  diags.append(lexed);
+  diags.append(parsed);
+  return m;
 }
 
 }  // namespace sstar::mission

@@ -1,6 +1,8 @@
 #include "sstar_mission/units.h"
 
+#include <array>
 #include <cmath>
+#include <iterator>
 
 namespace sstar::mission {
 
@@ -28,9 +30,15 @@ constexpr UnitInfo kUnits[] = {
 };
 }  // namespace
 
-const UnitInfo* findUnit(const std::string& name) {
-  for (const auto& u : kUnits) {
-    if (name == u.name) return &u;
+const UnitInfo* findUnit(std::string_view name) {
+  // Names with their lengths, so a lookup compares without measuring each.
+  static const auto kNames = [] {
+    std::array<std::string_view, std::size(kUnits)> names{};
+    for (size_t i = 0; i < names.size(); ++i) names[i] = kUnits[i].name;
+    return names;
+  }();
+  for (size_t i = 0; i < kNames.size(); ++i) {
+    if (kNames[i] == name) return &kUnits[i];
   }
   return nullptr;
 }
@@ -43,38 +51,38 @@ std::vector<std::string> unitNames() {
   return out;
 }
 
-std::optional<double> convertUnit(double value, const std::string& from, const std::string& to,
+std::optional<double> convertUnit(double value, std::string_view from, std::string_view to,
                                   std::string& error) {
   const UnitInfo* target = findUnit(to);
   if (target == nullptr) {
-    error = "unknown unit '" + to + "'";
+    error = "unknown unit '" + std::string(to) + "'";
     return std::nullopt;
   }
   if (from.empty()) return value;
   const UnitInfo* source = findUnit(from);
   if (source == nullptr) {
-    error = "unknown unit '" + from + "'";
+    error = "unknown unit '" + std::string(from) + "'";
     return std::nullopt;
   }
-  if (std::string(source->dimension) != target->dimension) {
+  if (std::string_view(source->dimension) != target->dimension) {
     if (*target->name == '\0') {
-      error = "a plain number is expected here, not " + withArticle(source->dimension) +
-              " in '" + from + "'";
+      error = "a plain number is expected here, not " + withArticle(source->dimension) + " in '" +
+              std::string(from) + "'";
     } else {
-      error = withArticle(target->dimension) + " is expected here (in '" + to + "'), not " +
-              withArticle(source->dimension) + " in '" + from + "'";
+      error = withArticle(target->dimension) + " is expected here (in '" + std::string(to) +
+              "'), not " + withArticle(source->dimension) + " in '" + std::string(from) + "'";
     }
     return std::nullopt;
   }
   double out = value * source->to_si / target->to_si;
   if (!std::isfinite(out)) {
-    error = "the value is out of range after conversion to '" + to + "'";
+    error = "the value is out of range after conversion to '" + std::string(to) + "'";
     return std::nullopt;
   }
   return out;
 }
 
-double toSI(double value, const std::string& unit) {
+double toSI(double value, std::string_view unit) {
   const UnitInfo* u = findUnit(unit);
   return u == nullptr ? value : value * u->to_si;
 }
