@@ -13,8 +13,10 @@ namespace sstar::mission {
 namespace ast {
 
 void* Arena::grow(size_t size, size_t align) {
-  // Chunks grow with the tree (up to 1 MiB, below malloc's mmap threshold, so
-  // a long-running process reuses them); a node bigger than that gets its own.
+  // Chunks grow with the tree, up to 1 MiB: small enough that malloc serves
+  // them from its heap once the process has freed one (its mmap threshold
+  // rises to the largest block freed), so a long-running process reuses the
+  // memory. A node bigger than a chunk gets one of its own.
   size_t chunk = std::min<size_t>(size_t{1} << 20, std::max<size_t>(4096, bytes_ / 2));
   chunk = std::max(chunk, size + align);
   chunks_.emplace_back(new char[chunk]);  // not zeroed: every node is constructed in it
