@@ -33,6 +33,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sstar_core/manifest.h"
@@ -278,6 +279,11 @@ class Graph {
   std::vector<Ends> out_ends_, in_ends_;
   std::vector<uint32_t> next_out_, next_in_;
 };
+
+/// A DOT double-quoted string: '"' and '\' escaped (a backslash starts a
+/// label escape such as \N), line breaks as \n, other control characters
+/// and invalid UTF-8 (graphviz rejects it) as '?'. Shared by both DOT exports.
+std::string dotQuote(std::string_view s);
 
 /// JSON of the whole graph (docs/ir.md). `source` gives line/column for spans.
 void writeJson(std::ostream& os, const Graph& g, const SourceFile& source);

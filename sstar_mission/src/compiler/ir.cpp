@@ -179,10 +179,9 @@ void jsonNumber(std::ostream& os, double v) {
   }
 }
 
-// A DOT double-quoted string. Backslash starts an escape in DOT labels (\n,
-// \l, \N), so it is doubled; line breaks become \n; other control characters
-// and invalid UTF-8 (graphviz reads UTF-8 and rejects bad bytes) become '?'.
-std::string dotString(std::string_view s) {
+}  // namespace
+
+std::string dotQuote(std::string_view s) {
   std::string out = "\"";
   for (size_t i = 0; i < s.size();) {
     const unsigned char c = static_cast<unsigned char>(s[i]);
@@ -207,6 +206,8 @@ std::string dotString(std::string_view s) {
   out += '"';
   return out;
 }
+
+namespace {
 
 // ---------------------------------------------------------------------------
 // Expression text
@@ -552,7 +553,7 @@ class DotWriter {
     }
 
     os_ << "digraph sstar_ir {\n";
-    os_ << "  label=" << dotString(g_.source_name) << ";\n";
+    os_ << "  label=" << dotQuote(g_.source_name) << ";\n";
     os_ << "  labelloc=t;\n  rankdir=LR;\n  fontname=\"Helvetica\";\n";
     os_ << "  node [fontname=\"Helvetica\", fontsize=10];\n";
     os_ << "  edge [fontname=\"Helvetica\", fontsize=9];\n";
@@ -581,11 +582,11 @@ class DotWriter {
             << (nd.kind == NodeKind::Phase ? "\"P\"" : "\"W\"");
         break;
       case NodeKind::Behaviour:
-        os_ << "shape=box, label=" << dotString(nd.name);
+        os_ << "shape=box, label=" << dotQuote(nd.name);
         if (nd.ensure) os_ << ", style=bold";
         break;
     }
-    os_ << ", tooltip=" << dotString(nd.id) << "];\n";
+    os_ << ", tooltip=" << dotQuote(nd.id) << "];\n";
   }
 
   void cluster(NodeId g, const std::string& indent) {
@@ -608,8 +609,8 @@ class DotWriter {
     }
     os_ << indent << "subgraph cluster_" << g << " {\n";
     const std::string inner = indent + "  ";
-    os_ << inner << "label=" << dotString(label) << ";\n";
-    os_ << inner << "tooltip=" << dotString(nd.id) << ";\n";
+    os_ << inner << "label=" << dotQuote(label) << ";\n";
+    os_ << inner << "tooltip=" << dotQuote(nd.id) << ";\n";
     os_ << inner << "style=" << (nd.kind == NodeKind::While ? "solid" : "dashed") << ";\n";
     for (NodeId i : contents_[g]) nodeLine(i, inner);
     // Lay the group node out just before its Start, where figure 9 puts it,
@@ -628,7 +629,7 @@ class DotWriter {
     switch (e.relation) {
       case Relation::FollowedBy:
         os_ << "style=solid";
-        if (e.delay != 0) os_ << ", label=" << dotString("+" + formatNumber(e.delay) + "s");
+        if (e.delay != 0) os_ << ", label=" << dotQuote("+" + formatNumber(e.delay) + "s");
         break;
       case Relation::StartsWith:
         os_ << "color=\"black:invis:black\"";
@@ -646,14 +647,14 @@ class DotWriter {
         break;
       case Relation::StartsAfter:
         os_ << "label="
-            << dotString(e.delay != 0 ? "starts after " + formatNumber(e.delay) + "s"
+            << dotQuote(e.delay != 0 ? "starts after " + formatNumber(e.delay) + "s"
                                       : std::string("starts after"));
         break;
       case Relation::EndsDuring:
         os_ << "label=\"ends during\"";
         break;
     }
-    os_ << ", tooltip=" << dotString(relationName(e.relation)) << "];\n";
+    os_ << ", tooltip=" << dotQuote(relationName(e.relation)) << "];\n";
   }
 
   std::ostream& os_;

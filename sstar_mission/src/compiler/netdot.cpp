@@ -55,62 +55,8 @@ std::string formatNumber(double v) {
   return std::string(buf, r.ptr);
 }
 
-// Length of the well-formed UTF-8 sequence at s[i], or 0 (as in ir.cpp).
-size_t utf8Length(std::string_view s, size_t i) {
-  const auto b = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
-  const unsigned char c = b(i);
-  if (c < 0x80) return 1;
-  size_t n;
-  unsigned char lo = 0x80, hi = 0xbf;
-  if (c >= 0xc2 && c <= 0xdf) {
-    n = 2;
-  } else if (c >= 0xe0 && c <= 0xef) {
-    n = 3;
-    if (c == 0xe0) lo = 0xa0;
-    if (c == 0xed) hi = 0x9f;
-  } else if (c >= 0xf0 && c <= 0xf4) {
-    n = 4;
-    if (c == 0xf0) lo = 0x90;
-    if (c == 0xf4) hi = 0x8f;
-  } else {
-    return 0;
-  }
-  if (i + n > s.size()) return 0;
-  if (b(i + 1) < lo || b(i + 1) > hi) return 0;
-  for (size_t k = 2; k < n; ++k) {
-    if (b(i + k) < 0x80 || b(i + k) > 0xbf) return 0;
-  }
-  return n;
-}
-
-// A DOT double-quoted string: '"' and '\' escaped (a backslash would start
-// a label escape such as \N), line breaks as \n, other control characters
-// and invalid UTF-8 as '?'.
-std::string q(std::string_view s) {
-  std::string out = "\"";
-  for (size_t i = 0; i < s.size();) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c < 0x20 || c == 0x7f) {
-      out += c == '\t' || c == '\r' ? ' ' : '?';
-    } else if (c < 0x80) {
-      out += static_cast<char>(c);
-    } else if (size_t n = utf8Length(s, i)) {
-      out.append(s.data() + i, n);
-      i += n;
-      continue;
-    } else {
-      out += '?';
-    }
-    ++i;
-  }
-  out += '"';
-  return out;
-}
+// DOT strings are quoted as the graph export quotes them.
+std::string q(std::string_view s) { return ir::dotQuote(s); }
 
 // Six significant digits, for labels (tooltips carry the exact value).
 std::string shortNumber(double v) {
