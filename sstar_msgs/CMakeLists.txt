@@ -13,16 +13,24 @@ add_message_files(
   FILES
   BehaviourStatus.msg
   BehaviourStatusArray.msg
+  BumperState.msg
   Diagnostic.msg
   ExceptionRecord.msg
   Field.msg
   LocomotorCommand.msg
   LocomotorStatus.msg
   MastCommand.msg
+  MastStatus.msg
   MissionStatus.msg
   RepresentationState.msg
   RepresentationStateArray.msg
   TraceEvent.msg
+)
+
+add_service_files(
+  FILES
+  EstimateLocomotorCommand.srv
+  EstimateMastCommand.srv
 )
 
 add_action_files(

@@ -6,7 +6,8 @@
     Message and action definitions of the S* mission executive: mirrored
     representation state, behaviour statuses, exceptions and trace events of
     the executive, mission status and compiler diagnostics, rover locomotion
-    and mast commands, and the ExecuteMission action.
+    and mast commands and status, bumper state, the time-estimate services,
+    and the ExecuteMission action.
   </description>
   <maintainer email="sstar@example.org">S* maintainers</maintainer>
   <license>BSD-3-Clause</license>

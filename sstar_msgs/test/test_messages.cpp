@@ -11,7 +11,10 @@
 
 #include <sstar_msgs/BehaviourStatus.h>
 #include <sstar_msgs/BehaviourStatusArray.h>
+#include <sstar_msgs/BumperState.h>
 #include <sstar_msgs/Diagnostic.h>
+#include <sstar_msgs/EstimateLocomotorCommand.h>
+#include <sstar_msgs/EstimateMastCommand.h>
 #include <sstar_msgs/ExceptionRecord.h>
 #include <sstar_msgs/ExecuteMissionAction.h>
 #include <sstar_msgs/ExecuteMissionFeedback.h>
@@ -21,6 +24,7 @@
 #include <sstar_msgs/LocomotorCommand.h>
 #include <sstar_msgs/LocomotorStatus.h>
 #include <sstar_msgs/MastCommand.h>
+#include <sstar_msgs/MastStatus.h>
 #include <sstar_msgs/MissionStatus.h>
 #include <sstar_msgs/RepresentationState.h>
 #include <sstar_msgs/RepresentationStateArray.h>
@@ -128,6 +132,22 @@ TEST(Constants, MastCommand) {
   EXPECT_EQ(int(M::YAW), 8);
   EXPECT_EQ(int(M::ALL), 15);
   EXPECT_EQ(int(M::HEIGHT | M::ROLL | M::PITCH | M::YAW), int(M::ALL));
+}
+
+// The command outcome values are shared by the locomotor and mast status.
+TEST(Constants, CommandOutcome) {
+  using L = sstar_msgs::LocomotorStatus;
+  using M = sstar_msgs::MastStatus;
+  EXPECT_EQ(int(L::IDLE), 0);
+  EXPECT_EQ(int(L::RUNNING), 1);
+  EXPECT_EQ(int(L::SUCCEEDED), 2);
+  EXPECT_EQ(int(L::ABORTED), 3);
+  EXPECT_EQ(int(L::REFUSED), 4);
+  EXPECT_EQ(int(M::IDLE), int(L::IDLE));
+  EXPECT_EQ(int(M::RUNNING), int(L::RUNNING));
+  EXPECT_EQ(int(M::SUCCEEDED), int(L::SUCCEEDED));
+  EXPECT_EQ(int(M::ABORTED), int(L::ABORTED));
+  EXPECT_EQ(int(M::REFUSED), int(L::REFUSED));
 }
 
 TEST(Defaults, ZeroInitialised) {
@@ -367,7 +387,33 @@ TEST(RoundTrip, StatusAndTrace) {
   ls.time_left = 1.5;
   ls.left_wheel = 2.0;
   ls.right_wheel = 2.1;
+  ls.state = sstar_msgs::LocomotorStatus::RUNNING;
+  ls.message = "speed clamped to 0.5 m/s";
   EXPECT_EQ(roundTrip(ls), ls);
+
+  sstar_msgs::MastStatus ms;
+  ms.command_id = 9;
+  ms.busy = true;
+  ms.height = 0.3;
+  ms.yaw = 0.7;
+  ms.state = sstar_msgs::MastStatus::REFUSED;
+  ms.message = "blocking command running";
+  EXPECT_EQ(roundTrip(ms), ms);
+
+  sstar_msgs::BumperState bs;
+  bs.name = {"bumper_front", "bumper_rear"};
+  bs.pressed = {true, false};
+  bs.any = true;
+  EXPECT_EQ(roundTrip(bs), bs);
+
+  sstar_msgs::EstimateLocomotorCommand::Request er;
+  er.command.mode = sstar_msgs::LocomotorCommand::MOVE_DISTANCE;
+  er.command.distance = 2.0;
+  EXPECT_EQ(roundTrip(er), er);
+  sstar_msgs::EstimateMastCommand::Response mr;
+  mr.accepted = true;
+  mr.estimate = 3.5;
+  EXPECT_EQ(roundTrip(mr), mr);
 
   sstar_msgs::ExecuteMissionFeedback fb;
   fb.progress = 0.25f;
