@@ -57,9 +57,13 @@ lint:
 
 bench:
 	@scripts/deps.sh bench
-	$(CATKIN_MAKE) $(CATKIN_ARGS) sstar_core_bench sstar_mission_bench
+	$(CATKIN_MAKE) $(CATKIN_ARGS) sstar_core_bench sstar_mission_bench sstar_sim_bench \
+	  sstar_sim_collision_bench sstar_sim_render_bench
 	devel/lib/sstar_core/sstar_core_bench
 	devel/lib/sstar_mission/sstar_mission_bench
+	devel/lib/sstar_sim/sstar_sim_bench
+	devel/lib/sstar_sim/sstar_sim_collision_bench
+	devel/lib/sstar_sim/sstar_sim_render_bench
 
 # Every catkin_make call must repeat the devel prefix, or catkin_make falls
 # back to devel/ and overwrites the main build's devel space.

@@ -9,4 +9,14 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>sstar_sim</exec_depend>
+  <exec_depend>sstar_description</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>sstar_msgs</test_depend>
+  <test_depend>stereo_image_proc</test_depend>
+  <test_depend>tf2_ros</test_depend>
+  <test_depend>nav_msgs</test_depend>
+  <test_depend>geometry_msgs</test_depend>
 </package>

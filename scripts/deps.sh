@@ -10,8 +10,15 @@ build=(build-essential cmake catkin python3-catkin-pkg python3-empy ros-core-dev
        ros-message-generation ros-message-runtime
        ros-std-msgs libstd-msgs-dev ros-geometry-msgs libgeometry-msgs-dev
        ros-actionlib-msgs libactionlib-msgs-dev python3-actionlib-msgs
-       libgtest-dev googletest libyaml-cpp-dev liburdfdom-dev liburdfdom-tools)
-test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-rt-dev graphviz)
+       libgtest-dev googletest libyaml-cpp-dev liburdfdom-dev liburdfdom-tools
+       libbullet-dev libosmesa6-dev libeigen3-dev libopencv-dev libroslib-dev
+       libtf2-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
+       libros-rosgraph-msgs-dev ros-robot-state-publisher)
+# rostest, and Debian's stereo_image_proc (with the package.xml files that
+# rospack and pluginlib need to find it and nodelet).
+test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-rt-dev graphviz
+      python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-ros
+      ros-stereo-image-proc libstereo-image-proc-dev libnodeletlib-tools ros-image-proc)
 bench=("${build[@]}" libbenchmark-dev)
 demo=("${build[@]}")
 fuzz=(clang libclang-rt-dev libyaml-cpp-dev)

@@ -82,6 +82,8 @@ class Reader {
     readMast();
     for (std::size_t i = 0; i < out_.links.size(); ++i)
       if (out_.links[i].rfind("bumper_", 0) == 0) out_.bumpers.push_back(static_cast<int>(i));
+    // The simulator reports bumpers as bits of a 32-bit word.
+    if (out_.bumpers.size() > 32) error("has more than 32 bumper_* links");
     readExtensions(xml);
     return errors_.size() == errors_before;
   }
