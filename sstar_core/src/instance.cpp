@@ -78,7 +78,7 @@ BehaviourInstance::BehaviourInstance(detail::Runtime& rt, const BehaviourManifes
       period_(cfg.period ? cfg.period : manifest.period),
       start_mode_(cfg.start_mode.value_or(manifest.start_mode)),
       reactive_(cfg.reactive.value_or(manifest.reactive)),
-      status_(id_ + "/status") {
+      status_(detail::joined(id_, "/status")) {
   for (const auto& t : cfg.incompatible_types) {
     if (std::find(incompatible_types_.begin(), incompatible_types_.end(), t) ==
         incompatible_types_.end()) {

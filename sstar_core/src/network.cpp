@@ -496,7 +496,7 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
       inputs[slot] = **arg;
     } else if (number || (!inputs[slot].rep && p.default_number)) {
       // Added to the network only once every check has passed.
-      auto rep = std::make_shared<SimpleRepresentation>(id + "." + p.name,
+      auto rep = std::make_shared<SimpleRepresentation>(detail::joined(id, ".", p.name),
                                                         number ? *number : *p.default_number);
       numbers.push_back(rep);
       inputs[slot] = Binding{rep, ""};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <deque>
+#include <new>
 
 #include "runtime.h"
 #include "sstar_core/status.h"
@@ -45,18 +46,61 @@ uint64_t Representation::commitLocked(std::string_view writer, Time stamp) {
   return v;
 }
 
+Representation::WatcherList::Buffer* Representation::WatcherList::Buffer::make(size_t capacity) {
+  void* p = ::operator new(sizeof(Buffer) + capacity * sizeof(std::shared_ptr<Watcher>));
+  auto* b = new (p) Buffer;
+  b->capacity = capacity;
+  for (size_t i = 0; i < capacity; ++i) new (b->slots() + i) std::shared_ptr<Watcher>();
+  return b;
+}
+
+void Representation::WatcherList::Buffer::release(Buffer* b) noexcept {
+  // acq_rel: the last owner sees every write the other owners made.
+  if (b == nullptr || b->refs.fetch_sub(1, std::memory_order_acq_rel) != 1) return;
+  for (size_t i = 0; i < b->capacity; ++i) b->slots()[i].~shared_ptr();
+  b->~Buffer();
+  ::operator delete(b);
+}
+
+Representation::WatcherList::WatcherList(const WatcherList& o) noexcept
+    : buffer_(o.buffer_), size_(o.size_) {
+  if (buffer_ != nullptr) buffer_->refs.fetch_add(1, std::memory_order_relaxed);
+}
+
+Representation::WatcherList& Representation::WatcherList::operator=(const WatcherList& o) noexcept {
+  if (o.buffer_ != nullptr) o.buffer_->refs.fetch_add(1, std::memory_order_relaxed);
+  reset(o.buffer_, o.size_);
+  return *this;
+}
+
+Representation::WatcherList& Representation::WatcherList::operator=(WatcherList&& o) noexcept {
+  if (this == &o) return *this;
+  reset(o.buffer_, o.size_);
+  o.buffer_ = nullptr;
+  o.size_ = 0;
+  return *this;
+}
+
+Representation::WatcherList::~WatcherList() { Buffer::release(buffer_); }
+
+void Representation::WatcherList::reset(Buffer* b, size_t size) noexcept {
+  Buffer::release(buffer_);
+  buffer_ = b;
+  size_ = size;
+}
+
 void Representation::addWatcher(std::shared_ptr<Watcher> watcher) {
   std::lock_guard<std::mutex> lock(watchers_lock_);
   WatcherList& w = watchers_;
-  if (!w.buffer_ || w.size_ == w.buffer_->capacity) {
+  if (w.buffer_ == nullptr || w.size_ == w.buffer_->capacity) {
     // Full (or none yet): copy into a buffer twice as large. Snapshots keep
     // the old buffer alive for as long as they need it.
-    auto bigger = std::make_shared<WatcherList::Buffer>(std::max<size_t>(4, 2 * w.size_));
-    for (size_t i = 0; i < w.size_; ++i) bigger->slots[i] = w.buffer_->slots[i];
-    w.buffer_ = std::move(bigger);
+    auto* bigger = WatcherList::Buffer::make(std::max<size_t>(4, 2 * w.size_));
+    for (size_t i = 0; i < w.size_; ++i) bigger->slots()[i] = w.buffer_->slots()[i];
+    w.reset(bigger, w.size_);
   }
   // Slot size_ is beyond every snapshot taken so far: no reader touches it.
-  w.buffer_->slots[w.size_] = std::move(watcher);
+  w.buffer_->slots()[w.size_] = std::move(watcher);
   ++w.size_;
 }
 
@@ -64,15 +108,17 @@ size_t Representation::removeWatchersIf(const std::function<bool(const Watcher*)
   std::lock_guard<std::mutex> lock(watchers_lock_);
   WatcherList& w = watchers_;
   size_t kept = 0;
-  auto fresh = std::make_shared<WatcherList::Buffer>(std::max<size_t>(4, w.size_));
+  // Held by a list until it replaces the old one (`pred` may throw).
+  WatcherList fresh;
+  fresh.reset(WatcherList::Buffer::make(std::max<size_t>(4, w.size_)), 0);
   for (size_t i = 0; i < w.size_; ++i) {
-    if (!pred(w.buffer_->slots[i].get())) fresh->slots[kept++] = w.buffer_->slots[i];
+    if (!pred(w.buffer_->slots()[i].get())) fresh.buffer_->slots()[kept++] = w.buffer_->slots()[i];
   }
   size_t removed = w.size_ - kept;
   if (removed == 0) return 0;
   // A new buffer: snapshots of the old one stay intact.
-  w.buffer_ = std::move(fresh);
-  w.size_ = kept;
+  fresh.size_ = kept;
+  w = std::move(fresh);
   return removed;
 }
 

@@ -34,6 +34,7 @@
 #include <mutex>
 #include <queue>
 #include <shared_mutex>
+#include <string>
 #include <string_view>
 #include <thread>
 #include <unordered_map>
@@ -43,6 +44,20 @@
 
 namespace sstar {
 namespace detail {
+
+/// The parts joined, in one allocation (`a + b` copies `a`, then grows the
+/// copy): every instance of a compiled mission names its status
+/// representation and its numbers this way.
+template <class... Parts>
+std::string joined(const Parts&... parts) {
+  const std::string_view views[] = {std::string_view(parts)...};
+  size_t size = 0;
+  for (std::string_view v : views) size += v.size();
+  std::string s;
+  s.reserve(size);
+  for (std::string_view v : views) s.append(v);
+  return s;
+}
 
 /// A hash table of values that carry their own name (an instance's id, a
 /// representation's name), for the network's lookups by name. Open

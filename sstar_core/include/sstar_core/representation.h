@@ -104,17 +104,38 @@ class Representation {
   /// a larger buffer.
   class WatcherList {
    public:
+    WatcherList() = default;
+    WatcherList(const WatcherList& o) noexcept;
+    WatcherList(WatcherList&& o) noexcept : buffer_(o.buffer_), size_(o.size_) {
+      o.buffer_ = nullptr;
+      o.size_ = 0;
+    }
+    WatcherList& operator=(const WatcherList& o) noexcept;
+    WatcherList& operator=(WatcherList&& o) noexcept;
+    ~WatcherList();
     size_t size() const { return size_; }
-    Watcher& operator[](size_t i) const { return *buffer_->slots[i]; }
+    Watcher& operator[](size_t i) const { return *buffer_->slots()[i]; }
 
    private:
     friend class Representation;
+    /// The slots after a reference count and the capacity, in one
+    /// allocation: a compiled mission has a million status representations
+    /// with watchers, and a shared_ptr to an array would be two each.
     struct Buffer {
-      explicit Buffer(size_t cap) : slots(new std::shared_ptr<Watcher>[cap]), capacity(cap) {}
-      std::unique_ptr<std::shared_ptr<Watcher>[]> slots;
-      size_t capacity;
+      std::atomic<size_t> refs{1};
+      size_t capacity = 0;
+      std::shared_ptr<Watcher>* slots() {
+        return reinterpret_cast<std::shared_ptr<Watcher>*>(this + 1);
+      }
+      /// A buffer of `capacity` empty slots, referenced once.
+      static Buffer* make(size_t capacity);
+      /// Drops one reference; the last one frees the buffer and its slots.
+      static void release(Buffer* b) noexcept;
     };
-    std::shared_ptr<Buffer> buffer_;
+    static_assert(sizeof(Buffer) % alignof(std::shared_ptr<Watcher>) == 0, "slots follow it");
+    /// Replaces the buffer with `b`, taking over its reference.
+    void reset(Buffer* b, size_t size) noexcept;
+    Buffer* buffer_ = nullptr;
     size_t size_ = 0;
   };
 

@@ -23,7 +23,6 @@ struct CompileStats {
   ElaborateStats elaborate;
   size_t nodes = 0;
   size_t edges = 0;
-  size_t graph_bytes = 0;  ///< Graph::memoryBytes()
   /// The parser pulls its tokens from the lexer, so parse_ms includes lexing
   /// and lex_ms is 0 (kept for the tools that print both).
   double lex_ms = 0, parse_ms = 0, elaborate_ms = 0;

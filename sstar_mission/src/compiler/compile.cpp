@@ -25,7 +25,6 @@ CompileResult compileMission(const SourceFile& source, const Catalog& catalog, D
   r.ok = !diags.hasErrors();
   r.stats.nodes = r.graph.nodes().size();
   r.stats.edges = r.graph.edges().size();
-  r.stats.graph_bytes = r.graph.memoryBytes();
   return r;
 }
 

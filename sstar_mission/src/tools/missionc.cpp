@@ -326,9 +326,12 @@ int run(const Options& o) {
   stats.count("calls", s.elaborate.calls);
   stats.count("nodes", s.nodes);
   stats.count("edges", s.edges);
-  stats.count("graph bytes", s.graph_bytes);
+  // Graph::memoryBytes() walks every node, so it is counted here, for
+  // --stats only, rather than on every compile.
+  const size_t graph_bytes = o.stats ? result.graph.memoryBytes() : 0;
+  stats.count("graph bytes", graph_bytes);
   stats.ratio("bytes per node",
-              s.nodes ? static_cast<double>(s.graph_bytes) / static_cast<double>(s.nodes) : 0.0);
+              s.nodes ? static_cast<double>(graph_bytes) / static_cast<double>(s.nodes) : 0.0);
   stats.ms("catalog", catalog_ms);
   stats.ms("lex", s.lex_ms);
   stats.ms("parse", s.parse_ms);
