@@ -77,7 +77,8 @@ asan:
 	@scripts/deps.sh test
 	$(ASAN_CATKIN) tests
 	rm -rf build_asan/test_results
-	-UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 $(ASAN_CATKIN) run_tests
+	-UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
+	  LSAN_OPTIONS=suppressions=$(ROOT)/scripts/lsan.supp $(ASAN_CATKIN) run_tests
 	catkin_test_results --verbose build_asan/test_results
 
 # libFuzzer over the whole mission compiler, with ASan + UBSan (clang).
