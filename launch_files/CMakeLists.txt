@@ -5,13 +5,21 @@ find_package(catkin REQUIRED)
 
 catkin_package()
 
-install(FILES sim.launch
+install(FILES sim.launch record.launch view_bag.launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+install(DIRECTORY rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
 if(CATKIN_ENABLE_TESTING)
   # Whole-node tests under simulated time (rostest starts its own master).
   find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  # Every launch file parses and names packages and nodes that exist.
+  roslaunch_add_file_check(sim.launch)
+  roslaunch_add_file_check(record.launch)
+  roslaunch_add_file_check(view_bag.launch bag:=/dev/null)
   add_rostest(test/sim_node.test)
   add_rostest(test/stereo.test)
   add_rostest(test/multi_rover.test)

@@ -12,7 +12,11 @@
   <exec_depend>sstar_sim</exec_depend>
   <exec_depend>sstar_description</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>topic_tools</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rospy</test_depend>
   <test_depend>sstar_msgs</test_depend>
   <test_depend>stereo_image_proc</test_depend>

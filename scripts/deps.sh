@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages a Makefile target needs, when they are missing.
-#   scripts/deps.sh build|test|bench|demo|fuzz [...]
+#   scripts/deps.sh build|test|bench|demo|fuzz|view [...]
 # Runs apt-get (through sudo when not root). Idempotent: when every package of
 # the requested groups is installed it does nothing and needs no network.
 set -euo pipefail
@@ -14,11 +14,15 @@ build=(build-essential cmake catkin python3-catkin-pkg python3-empy ros-core-dev
        libbullet-dev libosmesa6-dev libeigen3-dev libopencv-dev libroslib-dev
        libtf2-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
        libros-rosgraph-msgs-dev ros-robot-state-publisher)
+# Recording and viewing runs (record.launch, view_bag.launch); the tests check
+# those launch files, so they need them too.
+view=(rviz python3-rosbag librosbag-dev topic-tools libtopic-tools-dev xvfb)
 # rostest, and Debian's stereo_image_proc (with the package.xml files that
 # rospack and pluginlib need to find it and nodelet).
 test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-rt-dev graphviz
       python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-ros
-      ros-stereo-image-proc libstereo-image-proc-dev libnodeletlib-tools ros-image-proc)
+      ros-stereo-image-proc libstereo-image-proc-dev libnodeletlib-tools ros-image-proc
+      "${view[@]}")
 bench=("${build[@]}" libbenchmark-dev)
 demo=("${build[@]}")
 fuzz=(clang libclang-rt-dev libyaml-cpp-dev)
@@ -31,7 +35,8 @@ for group in "$@"; do
     bench) wanted+=("${bench[@]}") ;;
     demo) wanted+=("${demo[@]}") ;;
     fuzz) wanted+=("${fuzz[@]}") ;;
-    *) echo "deps.sh: unknown group '$group' (build, test, bench, demo, fuzz)" >&2; exit 2 ;;
+    view) wanted+=("${view[@]}") ;;
+    *) echo "deps.sh: unknown group '$group' (build, test, bench, demo, fuzz, view)" >&2; exit 2 ;;
   esac
 done
 
