@@ -41,10 +41,13 @@ demo: build
 	@scripts/deps.sh demo
 	source devel/setup.bash && rosrun sstar_core sstar_core_demo
 
-# Unit tests (including the ThreadSanitizer stress test) and catkin_lint.
+# Unit tests (including the ThreadSanitizer stress test), the rostests of the
+# nodes and catkin_lint. Everything is built first: the rostests run the nodes,
+# which the `tests` target alone does not build.
 test:
 	@scripts/deps.sh test
 	$(MAKE) --no-print-directory lint
+	$(CATKIN_MAKE) $(CATKIN_ARGS)
 	$(CATKIN_MAKE) $(CATKIN_ARGS) tests
 	rm -rf build/test_results
 	-$(CATKIN_MAKE) $(CATKIN_ARGS) run_tests
