@@ -13,6 +13,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, JointState, Range
 from sstar_msgs.msg import BumperState, LocomotorCommand, LocomotorStatus, MastCommand, MastStatus
 from sstar_msgs.srv import EstimateLocomotorCommand, EstimateMastCommand
+from visualization_msgs.msg import Marker, MarkerArray
 
 NS = "/rover/"
 
@@ -142,6 +143,17 @@ class SimNodeTest(unittest.TestCase):
         self.assertEqual(left.K, right.K)
         o = self.odom.wait()
         self.assertEqual((o.header.frame_id, o.child_frame_id), ("rover/odom", "rover/base_footprint"))
+
+    def test_7_world_markers_are_latched(self):
+        # A late subscriber gets the world: the empty field has only its
+        # ground (after the DELETEALL that clears an earlier world).
+        markers = Latest("/world_markers", MarkerArray).wait(timeout=30)
+        self.assertIsNotNone(markers)
+        self.assertEqual(markers.markers[0].action, Marker.DELETEALL)
+        ground = [m for m in markers.markers if m.ns == "ground"]
+        self.assertEqual(len(ground), 1)
+        self.assertEqual((ground[0].scale.x, ground[0].scale.y), (40.0, 40.0))
+        self.assertEqual(ground[0].header.frame_id, "map")
 
 
 if __name__ == "__main__":
