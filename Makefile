@@ -22,7 +22,11 @@ JOBS ?= $(shell nproc)
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
                -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
-CATKIN_MAKE := catkin_make -C $(ROOT) --source src -j$(JOBS)
+# catkin snapshots the environment (setup_cached.sh, used by run_tests) when it
+# first configures, and puts devel's Python directory on PYTHONPATH only if
+# it exists then; on a fresh clone it does not yet, and the rostests' Python
+# nodes could not import the generated messages. So it is made first.
+CATKIN_MAKE := mkdir -p $(ROOT)/devel/lib/python3/dist-packages && catkin_make -C $(ROOT) --source src -j$(JOBS)
 PACKAGES := sstar_msgs sstar_core sstar_mission sstar_sim sstar_vision launch_files urdf
 
 .PHONY: all deps build demo test lint bench asan fuzz clean
@@ -70,7 +74,8 @@ bench:
 
 # Every catkin_make call must repeat the devel prefix, or catkin_make falls
 # back to devel/ and overwrites the main build's devel space.
-ASAN_CATKIN := catkin_make -C $(ROOT) --source src --build build_asan -j$(JOBS) \
+ASAN_CATKIN := mkdir -p $(ROOT)/devel_asan/lib/python3/dist-packages && \
+  catkin_make -C $(ROOT) --source src --build build_asan -j$(JOBS) \
   -DCATKIN_DEVEL_PREFIX=$(ROOT)/devel_asan -DCMAKE_BUILD_TYPE=Debug \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON -DSSTAR_TSAN_TESTS=OFF \
   "-DCMAKE_CXX_FLAGS=$(ASAN_FLAGS)" "-DCMAKE_EXE_LINKER_FLAGS=$(ASAN_FLAGS)" \
