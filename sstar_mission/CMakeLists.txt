@@ -48,6 +48,11 @@ install(TARGETS sstar_mission_compiler sstar_missionc
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
+# The picture tools (docs/trace.md, docs/missionc.md): a trace's timeline,
+# and a mission's graph and network as pictures (Python, matplotlib, dot).
+catkin_install_python(PROGRAMS scripts/sstar_timeline scripts/sstar_pictures
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(sstar_mission_test
@@ -69,6 +74,9 @@ if(CATKIN_ENABLE_TESTING)
       SSTAR_MISSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       SSTAR_MISSIONC="$<TARGET_FILE:sstar_missionc>")
   endif()
+  # The picture tools' unittest, run through rostest so catkin collects it.
+  find_package(rostest REQUIRED)
+  add_rostest(test/tools.test DEPENDENCIES sstar_missionc)
 endif()
 
 # Benchmark harness (make bench): built on request only, never installed.

@@ -13,5 +13,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>sstar_core</depend>
   <depend>yaml-cpp</depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>graphviz</exec_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

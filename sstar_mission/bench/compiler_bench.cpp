@@ -263,13 +263,15 @@ Row measure(World& world, size_t occurrences) {
     auto t0 = Clock::now();
     NetworkPlan plan = planNetwork(kept.graph, world.catalog);
     double planned = secondsSince(t0);
-    instantiate(plan, *net);
+    const size_t instances = plan.instances.size(), rules = plan.rules.size();
+    // As an executive does: the plan is not needed once the network is made.
+    instantiate(std::move(plan), *net);
     double s = secondsSince(t0);
     if (s < row.build.warm) {
       row.plan_ms = planned * 1e3;
       row.instantiate_ms = (s - planned) * 1e3;
-      row.instances = plan.instances.size();
-      row.rules = plan.rules.size();
+      row.instances = instances;
+      row.rules = rules;
     }
     row.build.add(s, r == 0);
   }

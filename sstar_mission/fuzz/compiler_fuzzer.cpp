@@ -99,7 +99,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const ir::Graph& g = r.graph;
   std::set<std::string> ids;
   for (const auto& n : g.nodes()) {
-    if (n.id.empty() || !ids.insert(n.id).second) std::abort();
+    if (n.id.empty() || !ids.emplace(n.id).second) std::abort();
   }
   for (uint32_t e = 0; e < g.edges().size(); ++e) {
     const ir::Edge& edge = g.edges()[e];

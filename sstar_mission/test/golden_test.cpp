@@ -117,7 +117,7 @@ TEST(Golden, Figure9InstancesAsTheTextDescribes) {
   const ir::Node* w1 = g.find("W1");
   ASSERT_NE(w1, nullptr);
   std::vector<std::string> body;
-  for (ir::NodeId m : w1->members) body.push_back(g.node(m).id);
+  for (ir::NodeId m : w1->members) body.emplace_back(g.node(m).id);
   EXPECT_EQ(body, (std::vector<std::string>{"W1/B7", "W1/P1", "W1/B8", "W1/P2", "W1/B11",
                                             "W1/B12", "W1/B13"}));
   // Boxes 5 and 7, the two P1 instances: B1, [B2, B3, B4), B5, B6 each.
@@ -125,12 +125,12 @@ TEST(Golden, Figure9InstancesAsTheTextDescribes) {
     const ir::Node* p = g.find(p1);
     ASSERT_NE(p, nullptr) << p1;
     std::vector<std::string> members;
-    for (ir::NodeId m : p->members) members.push_back(g.node(m).name);
+    for (ir::NodeId m : p->members) members.emplace_back(g.node(m).name);
     EXPECT_EQ(members, (std::vector<std::string>{"B1", "B2", "B3", "B4", "B5", "B6"})) << p1;
   }
   // Box 6, P2: B9, P1, B10. Every stage between its own Start and End.
   std::vector<std::string> p2;
-  for (ir::NodeId m : g.find("W1/P2")->members) p2.push_back(g.node(m).id);
+  for (ir::NodeId m : g.find("W1/P2")->members) p2.emplace_back(g.node(m).id);
   EXPECT_EQ(p2, (std::vector<std::string>{"W1/P2/B9", "W1/P2/P1", "W1/P2/B10"}));
   for (const char* group : {"W1", "W1/P1", "W1/P2", "W1/P2/P1"}) {
     EXPECT_NE(g.find(std::string(group) + "/start"), nullptr) << group;

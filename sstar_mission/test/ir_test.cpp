@@ -151,7 +151,7 @@ Graph figure9() {
   return g;
 }
 
-std::string idOf(const Graph& g, NodeId n) { return g.node(n).id; }
+std::string idOf(const Graph& g, NodeId n) { return std::string(g.node(n).id); }
 
 // ---------------------------------------------------------------------------
 // A strict JSON syntax checker (RFC 8259): enough to know the export parses.
@@ -420,7 +420,7 @@ TEST(IrIds, Figure9InlinedPhasesGetPathIds) {
   std::set<std::string> ids;
   for (const Node& n : g.nodes()) {
     EXPECT_FALSE(n.id.empty());
-    EXPECT_TRUE(ids.insert(n.id).second) << n.id;
+    EXPECT_TRUE(ids.emplace(n.id).second) << n.id;
   }
 }
 
@@ -495,10 +495,10 @@ TEST(IrIds, CollisionsWithSuffixedAndReservedNames) {
   EXPECT_EQ(idOf(g, group), "P/group_3");
   EXPECT_EQ(idOf(g, g.node(anon_b).finish), "P/group_2/end");
   std::set<std::string> ids;
-  for (const Node& n : g.nodes()) EXPECT_TRUE(ids.insert(n.id).second) << n.id;
+  for (const Node& n : g.nodes()) EXPECT_TRUE(ids.emplace(n.id).second) << n.id;
   // Deterministic: assigning again gives the same ids.
   std::vector<std::string> first;
-  for (const Node& n : g.nodes()) first.push_back(n.id);
+  for (const Node& n : g.nodes()) first.emplace_back(n.id);
   g.assignIds();
   for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(g.nodes()[i].id, first[i]);
 }

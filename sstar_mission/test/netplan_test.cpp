@@ -103,8 +103,9 @@ struct Event {
 };
 
 struct MissionRun {
+  /// `consume_plan`: built by instantiate(NetworkPlan&&) from a copy of the plan.
   explicit MissionRun(const std::string& text, PlanOptions options = {}, double until = 30,
-               std::string default_behaviour = "") {
+               std::string default_behaviour = "", bool consume_plan = false) {
     world.catalog.default_behaviour = std::move(default_behaviour);
     SourceFile source("t.sstar", text);
     Diagnostics diags(source);
@@ -123,7 +124,7 @@ struct MissionRun {
     net = std::make_unique<sstar::Network>(o);
     level = net->add<double>("Level", 5.0);
     net->add<double>("Bumper", 0.0);
-    made = instantiate(plan, *net);
+    made = consume_plan ? instantiate(NetworkPlan(plan), *net) : instantiate(plan, *net);
     net->start();
     if (auto* d = made.find("Idle")) net->activate(*d);
     net->runUntil(sstar::seconds(0.5));
@@ -407,6 +408,36 @@ TEST(NetPlan, OptimiseKeepsTheObservableOrdering) {
       EXPECT_EQ(fast.plan.instances.size() + fast.plan.removed_pseudo,
                 plain.plan.instances.size())
           << m;
+    }
+  }
+}
+
+TEST(NetPlan, ConsumingThePlanBuildsTheSameNetwork) {
+  const char* missions[] = {
+      "start T(1); T(2s) starts with T(0.5) end",
+      "start F() ends with T(2); (F(), T(1)] end",
+      "phase P { T(1); T(0.5) } phase Q { P; [P, T(0.2)) } start P; Q; P end",
+      "start while W { T(1); T(1) } ensure (F() && !G()); G() end",
+      "start while OUT { T(1); while IN { T(1) } ensure (0.1 Level >= 10) ; T(1) } "
+      "ensure (0.1 Level >= 100) end",
+  };
+  for (const char* m : missions) {
+    MissionRun copied(m);
+    MissionRun consumed(m, {}, 30, "", true);
+    EXPECT_EQ(copied.events, consumed.events) << m;
+    ASSERT_EQ(copied.made.instances.size(), consumed.made.instances.size()) << m;
+    for (size_t k = 0; k < copied.made.instances.size(); ++k) {
+      EXPECT_EQ(copied.made.instances[k]->id(), consumed.made.instances[k]->id()) << m;
+      EXPECT_EQ(copied.made.instances[k]->label(), consumed.made.instances[k]->label()) << m;
+    }
+    ASSERT_NE(consumed.made.start, nullptr) << m;
+    ASSERT_NE(consumed.made.end, nullptr) << m;
+    EXPECT_EQ(consumed.made.start->id(), "start") << m;
+    EXPECT_EQ(consumed.made.end->id(), "end") << m;
+    ASSERT_EQ(copied.exceptions.size(), consumed.exceptions.size()) << m;
+    for (size_t k = 0; k < copied.exceptions.size(); ++k) {
+      EXPECT_EQ(copied.exceptions[k].source, consumed.exceptions[k].source) << m;
+      EXPECT_EQ(copied.exceptions[k].what, consumed.exceptions[k].what) << m;
     }
   }
 }

@@ -75,14 +75,16 @@ struct Argument {
     Representation,  ///< a representation name (5.1.2)
     Field,           ///< a field of a representation (Rep.field, or a symbol for one)
   };
+  // The strings are views (see "Text" at Graph): of the graph's text when
+  // the elaborator made the argument, else of text that outlives the graph.
   Kind kind = Kind::Default;
-  std::string param;  ///< the manifest's parameter name
-  std::string slot;   ///< the input slot it binds
-  double value = 0;   ///< Number: in SI units
-  std::string representation;  ///< Representation, Field
-  std::string field;           ///< Field
-  std::string symbol;          ///< the symbol written, if it came from one
-  std::string text;            ///< as written ("10cm", "RED_TARGET", "")
+  std::string_view param;  ///< the manifest's parameter name
+  std::string_view slot;   ///< the input slot it binds
+  double value = 0;        ///< Number: in SI units
+  std::string_view representation;  ///< Representation, Field
+  std::string_view field;           ///< Field
+  std::string_view symbol;          ///< the symbol written, if it came from one
+  std::string_view text;            ///< as written ("10cm", "RED_TARGET", "")
   Span span;
 };
 
@@ -166,9 +168,10 @@ struct Node {
   /// phase and while instances, e.g. "W1/P1_2/B2" (a suffix _k when a name
   /// occurs more than once in one group), "W1/start", "start". Valid as a ROS
   /// graph-resource name; traces use it.
-  std::string id;
-  std::string name;  ///< Behaviour: manifest name; Phase/While: the name ("" = anonymous group)
-  std::string written;  ///< Behaviour: the name as written ("raise mast")
+  /// id, name and written are views of the graph's text (see Graph).
+  std::string_view id;
+  std::string_view name;  ///< Behaviour: manifest name; Phase/While: the name ("" = anonymous group)
+  std::string_view written;  ///< Behaviour: the name as written ("raise mast")
   /// Phase and While: direct members, in order (ensure behaviours last).
   std::vector<NodeId> members;
 
@@ -228,12 +231,24 @@ class EdgeRange {
   uint32_t first_;
 };
 
+/// Text. A node's id, name and written name, and an argument's strings, are
+/// string_views, most of them of the graph's own text: one arena of chunks
+/// that never move, which copies of the graph share (like the arguments), so
+/// that a million nodes are not three million strings to allocate, copy and
+/// free. Graph::keep copies text into it; Graph::add keeps the strings of the
+/// node it adds.
 class Graph {
  public:
+  /// Adds `n`, its id, name and written name copied into the graph's text.
   NodeId add(Node n);
   /// Adds a default node (its index set) and returns it, to be filled in
-  /// place; the reference is valid until the next node is added.
+  /// place (its strings must be views of the graph's text, see keep(), or
+  /// of text that outlives the graph); the reference is valid until the
+  /// next node is added.
   Node& emplace();
+  /// A copy of `s` in the graph's text, valid as long as the graph or a copy
+  /// of it is ("" needs no copy).
+  std::string_view keep(std::string_view s);
   uint32_t link(Edge e);
   /// Room for this many nodes and edges (the elaborator knows how many).
   void reserve(size_t nodes, size_t edges);
@@ -253,25 +268,28 @@ class Graph {
   NodeId end = kNoNode;
   std::string source_name;  ///< the mission file
 
-  /// Fills every node's id from the structure (called by the elaborator).
+  /// Fills every node's id from the structure (called by the elaborator),
+  /// in the graph's text.
   void assignIds();
   /// Approximate heap bytes held by the graph (for --stats and benchmarks);
   /// what nodes share (arguments, ensure clauses) counts once.
   size_t memoryBytes() const;
 
-  /// Keeps a call's arguments in the graph, for its nodes to view; the view
-  /// stays valid as the graph grows, and in copies of the graph.
+  /// Keeps a call's arguments in the graph (their strings in its text), for
+  /// its nodes to view; the view stays valid as the graph grows, and in
+  /// copies of the graph.
   ArgumentList keepArguments(std::vector<Argument>& arguments);
   /// The same for `n` arguments made in place: fill them through `out`
-  /// before the list is given to a node.
+  /// (strings kept with keep()) before the list is given to a node.
   ArgumentList newArguments(size_t n, Argument*& out);
 
  private:
   struct Ends {
     uint32_t first = EdgeRange::kEnd, last = EdgeRange::kEnd;
   };
-  class ArgumentStore;
-  std::shared_ptr<ArgumentStore> arguments_;  ///< shared by copies of the graph
+  class Store;
+  Store& store();
+  std::shared_ptr<Store> store_;  ///< arguments and text, shared by copies of the graph
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
   // Per node, its first and last out and in edges; per edge, the next edge

@@ -127,6 +127,10 @@ struct Instantiated {
 /// (naming the instance or representation) when the network lacks a
 /// representation the plan binds or a behaviour type.
 Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net);
+/// The same for a plan that is not needed afterwards: its instances' ids,
+/// labels and lists are moved into the network instead of copied. The plan
+/// is left valid but with those strings and lists unspecified.
+Instantiated instantiate(NetworkPlan&& plan, sstar::Network& net);
 
 /// The network in the thesis's figure-13 style: behaviours (hexagons),
 /// representations (boxes), status representations, trigger arrows (bold),

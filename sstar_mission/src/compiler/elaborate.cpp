@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <deque>
 #include <initializer_list>
 #include <limits>
 #include <memory>
@@ -50,6 +49,7 @@ constexpr uint64_t kGroupNodes = 3;
 
 struct Def {
   std::string name;
+  std::string_view kept_name;  ///< `name` in the graph's text, for the nodes
   const ast::PhaseDef* phase = nullptr;
   const ast::WhileDef* while_block = nullptr;
   Span name_span;
@@ -59,11 +59,14 @@ struct Def {
   const ast::Sequence& body() const { return phase ? phase->body : while_block->body; }
 };
 
-/// A call resolved once; every inlined copy of it shares what is here.
+/// A call resolved once; every inlined copy of it shares what is here. Its
+/// strings are in the graph's text, copied once per call (a few bytes:
+/// cheaper than looking them up to share them between calls).
 struct ResolvedCall {
   const sstar::BehaviourManifest* manifest = nullptr;
   ir::ArgumentList arguments;  ///< a view of the graph's copy
-  std::string_view written;    ///< the name as written (the source, or written_)
+  std::string_view name;       ///< the manifest name
+  std::string_view written;    ///< the name as written
   bool done = false;           ///< resolved (once, even if it failed)
 };
 
@@ -300,6 +303,7 @@ class Elaborator {
     if (name.words.empty()) return nullptr;
     auto def = std::make_unique<Def>();
     def->name = name.words.front();
+    def->kept_name = graph_.keep(def->name);
     def->phase = p;
     def->while_block = w;
     def->name_span = name.span;
@@ -512,8 +516,8 @@ class Elaborator {
     for (size_t k = 0; k < m->params.size(); ++k) {
       const sstar::ParamSpec& p = m->params[k];
       ir::Argument& a = args[k];
-      a.param = p.name;
-      a.slot = p.slot;
+      a.param = graph_.keep(p.name);
+      a.slot = p.slot == p.name ? a.param : graph_.keep(p.slot);
       const ast::Arg* arg = k < c.args.size() ? &c.args[k] : nullptr;
       if (arg == nullptr || arg->kind == ast::Arg::Kind::Empty) {
         a.kind = ir::Argument::Kind::Default;
@@ -530,17 +534,17 @@ class Elaborator {
         continue;
       }
       a.span = arg->span;
-      a.text = diags_.source().slice(arg->span);
+      a.text = graph_.keep(diags_.source().slice(arg->span));
       if (!resolveArgument(*m, p, *arg, a)) ok = false;
     }
     if (ok) {
       r.manifest = m;
       r.arguments = list;
+      r.name = graph_.keep(m->name);
       if (c.name.words.size() == 1) {
-        r.written = c.name.words.front();
+        r.written = c.name.words.front() == r.name ? r.name : graph_.keep(c.name.words.front());
       } else {
-        written_.push_back(c.name.text());
-        r.written = written_.back();
+        r.written = graph_.keep(c.name.text());  // the words joined
       }
     }
     return r;
@@ -588,7 +592,7 @@ class Elaborator {
     }
     const std::string name(arg.name.words.front());
     if (const SymbolInfo* s = catalog_.findSymbol(name); s && arg.field.empty()) {
-      a.symbol = s->name;
+      a.symbol = graph_.keep(s->name);
       if (s->kind == SymbolInfo::Kind::Number) {
         return numberArgument(m, p, s->number, s->unit, arg.span, arg.span, a);
       }
@@ -599,10 +603,10 @@ class Elaborator {
       }
       const RepresentationInfo* rep = catalog_.findRepresentation(s->representation);
       if (rep && !slotTypeOk(m, p, *rep, arg.span)) return false;
-      a.representation = rep ? rep->name : s->representation;
+      a.representation = graph_.keep(rep ? rep->name : s->representation);
       if (s->kind == SymbolInfo::Kind::Field) {
         a.kind = ir::Argument::Kind::Field;
-        a.field = s->field;
+        a.field = graph_.keep(s->field);
       } else {
         a.kind = ir::Argument::Kind::Representation;
       }
@@ -625,12 +629,12 @@ class Elaborator {
       return false;
     }
     if (!slotTypeOk(m, p, *rep, arg.span)) return false;
-    a.representation = rep->name;
+    a.representation = graph_.keep(rep->name);
     a.kind = ir::Argument::Kind::Representation;
     if (!arg.field.empty()) {
       if (!fieldOk(*rep, arg.field, arg.field_span)) return false;
       a.kind = ir::Argument::Kind::Field;
-      a.field = arg.field;
+      a.field = graph_.keep(arg.field);
     }
     return true;
   }
@@ -922,6 +926,7 @@ class Elaborator {
 
   // --- pass 2: the graph ---------------------------------------------------------
   /// A node made in place in the graph; a member of `parent` when `member`.
+  /// `name` is a view of the graph's text (or "").
   ir::Node& newNode(ir::NodeKind kind, std::string_view name, Span span, ir::NodeId parent,
                     bool member = true) {
     ir::Node& n = g_->emplace();
@@ -1160,7 +1165,7 @@ class Elaborator {
 
   ir::NodeId behaviourNode(const ast::Call& c, ir::NodeId parent, bool ensure) {
     const ResolvedCall& r = calls_[c.index];
-    ir::Node& node = newNode(ir::NodeKind::Behaviour, r.manifest->name, c.span, parent);
+    ir::Node& node = newNode(ir::NodeKind::Behaviour, r.name, c.span, parent);
     const ir::NodeId n = node.index;
     node.written = r.written;
     node.arguments = r.arguments;
@@ -1177,7 +1182,8 @@ class Elaborator {
     ir::NodeKind kind = d.phase ? ir::NodeKind::Phase : ir::NodeKind::While;
     const auto& items = d.body().items;
     const size_t ensures = d.while_block ? ensures_.at(d.while_block->index)->behaviours.size() : 0;
-    ir::NodeId gnode = newGroup(kind, d.name, use_span, parent, directMembers(items) + ensures);
+    ir::NodeId gnode =
+        newGroup(kind, d.kept_name, use_span, parent, directMembers(items) + ensures);
     ir::NodeId begin = g_->node(gnode).begin;
     ir::NodeId finish = g_->node(gnode).finish;
     bool ends = lowerSequence(items, gnode, begin, finish);
@@ -1233,18 +1239,19 @@ class Elaborator {
           if (node.ensure && node.parent == w) return;  // reported by the clause check
           if (!reported.insert({pro.span.begin, node.span.begin}).second) return;
           const ir::Node& owner = g_->node(node.parent == ir::kNoNode ? w : node.parent);
+          const std::string while_name(wn.name), owner_name(owner.name), name(node.name);
           std::string msg;
           if (node.ensure) {
-            msg = outer ? "while '" + wn.name + "' prohibits '" + node.name +
-                              "', which the enclosing while '" + owner.name + "' requires"
-                        : "while '" + owner.name + "' requires '" + node.name +
-                              "', which the enclosing while '" + wn.name + "' prohibits";
+            msg = outer ? "while '" + while_name + "' prohibits '" + name +
+                              "', which the enclosing while '" + owner_name + "' requires"
+                        : "while '" + owner_name + "' requires '" + name +
+                              "', which the enclosing while '" + while_name + "' prohibits";
           } else {
-            msg = "'" + node.written + "' runs inside while '" + wn.name +
+            msg = "'" + std::string(node.written) + "' runs inside while '" + while_name +
                   "', which prohibits it: it would stay inhibited";
           }
           Diagnostic& d = diags_.error(node.span, msg);
-          Diagnostics::note(d, pro.span, "prohibited here, in while '" + wn.name + "'");
+          Diagnostics::note(d, pro.span, "prohibited here, in while '" + while_name + "'");
         };
         for (ir::NodeId n : inside) offend(n, false);
         for (ir::NodeId n : enclosing) offend(n, true);
@@ -1270,7 +1277,6 @@ class Elaborator {
   std::vector<ResolvedCall> calls_;                       // by Call::index
   std::vector<std::unique_ptr<ResolvedEnsure>> ensures_;  // by WhileDef::index
   size_t resolved_calls_ = 0;
-  std::deque<std::string> written_;  ///< multi-word names as written, joined
   /// One-word behaviour names found in the catalog (views of the source).
   std::unordered_map<std::string_view, const sstar::BehaviourManifest*> found_;
   /// The graph; pass 1 keeps the calls' arguments in it.

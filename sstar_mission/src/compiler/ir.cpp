@@ -4,7 +4,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <deque>
 #include <new>
 #include <stdexcept>
 #include <string_view>
@@ -283,7 +282,7 @@ void appendExpr(std::string& out, const Expr& e) {
 // Ids
 
 // A ROS graph-resource name segment: [A-Za-z0-9_], not starting with a digit.
-std::string sanitiseSegment(const std::string& name) {
+std::string sanitiseSegment(std::string_view name) {
   if (name.empty()) return "group";
   std::string s;
   s.reserve(name.size() + 1);
@@ -297,6 +296,44 @@ std::string sanitiseSegment(const std::string& name) {
 }
 
 bool isGroup(const Node& n) { return n.kind == NodeKind::Phase || n.kind == NodeKind::While; }
+
+/// Text in chunks that never move once written, so that views of it stay
+/// valid as more is added: one allocation per chunk instead of one per
+/// string. Chunks double from 512 bytes (a small graph stays small) up to
+/// 64 KiB (below malloc's mmap threshold).
+class TextChunks {
+ public:
+  /// `n` bytes to fill, contiguous.
+  char* room(size_t n) {
+    if (left_ < n) {
+      next_ = std::min(kMaxChunk, 2 * next_);
+      const size_t size = std::max(next_, n);
+      chunks_.emplace_back(new char[size]);
+      at_ = chunks_.back().get();
+      left_ = size;
+      bytes_ += size;
+    }
+    char* p = at_;
+    at_ += n;
+    left_ -= n;
+    return p;
+  }
+  std::string_view copy(std::string_view s) {
+    if (s.empty()) return {};
+    char* p = room(s.size());
+    std::memcpy(p, s.data(), s.size());
+    return {p, s.size()};
+  }
+  size_t heapBytes() const { return bytes_ + chunks_.capacity() * sizeof(chunks_[0]); }
+
+ private:
+  static constexpr size_t kMaxChunk = 64 * 1024;
+  size_t next_ = 256;  ///< the last chunk's size (doubled before use)
+  std::vector<std::unique_ptr<char[]>> chunks_;
+  char* at_ = nullptr;
+  size_t left_ = 0;
+  size_t bytes_ = 0;
+};
 
 // ---------------------------------------------------------------------------
 // Memory
@@ -367,7 +404,7 @@ class JsonWriter {
     os_ << ": ";
   }
 
-  void str(const char* k, const std::string& v) {
+  void str(const char* k, std::string_view v) {
     key(k);
     jsonString(os_, v);
   }
@@ -592,7 +629,10 @@ class DotWriter {
   void cluster(NodeId g, const std::string& indent) {
     const Node& nd = g_.node(g);
     std::string label = nd.kind == NodeKind::Phase ? "P" : "W";
-    if (!nd.name.empty()) label += " " + nd.name;
+    if (!nd.name.empty()) {
+      label += ' ';
+      label += nd.name;
+    }
     if (nd.kind == NodeKind::While) {
       const EnsureClause& c = nd.ensureClause();
       std::string pred = c.predicate_text;
@@ -675,6 +715,61 @@ std::string exprText(const Expr& e) {
 // ---------------------------------------------------------------------------
 // Graph
 
+/// What the nodes of a graph and of its copies view: the calls' arguments
+/// and the text, both in chunks that never move once filled, so that the
+/// views stay valid as more are added.
+class Graph::Store {
+ public:
+  ArgumentList keep(std::vector<Argument>& arguments) {
+    const size_t n = arguments.size();
+    if (n == 0) return {};
+    std::vector<Argument>& c = room(n);
+    const size_t at = c.size();
+    for (Argument& a : arguments) {
+      for (std::string_view* s :
+           {&a.param, &a.slot, &a.representation, &a.field, &a.symbol, &a.text}) {
+        *s = text(*s);
+      }
+      c.push_back(a);
+    }
+    return ArgumentList::view(c.data() + at, n);
+  }
+  ArgumentList make(size_t n, Argument*& out) {
+    out = nullptr;
+    if (n == 0) return {};
+    std::vector<Argument>& c = room(n);
+    const size_t at = c.size();
+    c.resize(at + n);  // within the reserved capacity: nothing moves
+    out = c.data() + at;
+    return ArgumentList::view(out, n);
+  }
+
+  /// `n` bytes of text to fill, contiguous and never moved.
+  char* text(size_t n) { return text_.room(n); }
+  std::string_view text(std::string_view s) { return text_.copy(s); }
+
+  size_t heapBytes() const {
+    size_t b = chunks_.capacity() * sizeof(chunks_[0]) + text_.heapBytes();
+    for (const auto& c : chunks_) b += c.capacity() * sizeof(Argument);
+    return b;
+  }
+
+ private:
+  /// A chunk with room for n more.
+  std::vector<Argument>& room(size_t n) {
+    if (chunks_.empty() || chunks_.back().capacity() - chunks_.back().size() < n) {
+      chunks_.emplace_back();
+      chunks_.back().reserve(std::max(kChunk, n));
+    }
+    return chunks_.back();
+  }
+  // 256 arguments: a 38 KiB chunk, below malloc's mmap threshold.
+  static constexpr size_t kChunk = 256;
+
+  std::vector<std::vector<Argument>> chunks_;
+  TextChunks text_;
+};
+
 const EnsureClause& Node::ensureClause() const {
   static const EnsureClause kNone;
   return ensure_clause ? *ensure_clause : kNone;
@@ -688,6 +783,9 @@ size_t EdgeRange::size() const {
 
 NodeId Graph::add(Node n) {
   if (nodes_.size() >= kNoNode) throw std::length_error("ir::Graph: too many nodes");
+  n.id = keep(n.id);
+  n.name = keep(n.name);
+  n.written = n.written == n.name ? n.name : keep(n.written);
   n.index = static_cast<NodeId>(nodes_.size());
   nodes_.push_back(std::move(n));
   out_ends_.resize(nodes_.size());
@@ -865,7 +963,7 @@ class SegmentTable {
 /// _k. Made-up names are kept in `made`.
 void nameSiblings(const uint32_t* kids, size_t m, std::vector<Segment>& seg,
                   std::vector<uint32_t>& count, std::vector<size_t>& later,
-                  std::deque<std::string>& made) {
+                  TextChunks& made) {
   auto at = [&](size_t a) -> const Segment& { return seg[kids[a]]; };
   count.assign(m, 0);
   {
@@ -897,20 +995,31 @@ void nameSiblings(const uint32_t* kids, size_t m, std::vector<Segment>& seg,
   SegmentTable seen(later.size());
   std::vector<Segment> named;
   named.reserve(later.size());
+  // `s` + "_<k>" in `out` (both reused: no allocation per name).
+  auto numbered = [](std::string& out, std::string_view s, size_t k) {
+    char digits[24];
+    const auto r = std::to_chars(digits, digits + sizeof digits, k);
+    out.assign(s);
+    out += '_';
+    out.append(digits, r.ptr);
+  };
+  std::string s, t;
   for (size_t a : later) {
-    std::string s(at(a).text);
-    if (count[a] > 1) s += "_" + std::to_string(++seen[at(a)]);
+    if (count[a] > 1) {
+      numbered(s, at(a).text, ++seen[at(a)]);
+    } else {
+      s.assign(at(a).text);
+    }
     if (taken.contains(segment(s))) {
       for (size_t j = 1;; ++j) {
-        std::string t = s + "_" + std::to_string(j);
+        numbered(t, s, j);
         if (!taken.contains(segment(t))) {
-          s = std::move(t);
+          s.swap(t);
           break;
         }
       }
     }
-    made.push_back(std::move(s));
-    const Segment kept = segment(made.back());
+    const Segment kept = segment(made.copy(s));
     take(kept);
     named.push_back(kept);
   }
@@ -927,7 +1036,7 @@ void Graph::assignIds() {
   std::vector<uint8_t> pseudo(n, 0);
   std::vector<NodeId> key(n);  // the parent, or n at the top level
   std::vector<Segment> seg(n);
-  std::deque<std::string> made;                   // segments that are not a node's name
+  TextChunks made;  // segments that are not a node's name, until the ids are made
   std::vector<std::pair<NodeId, NodeId>> claims;  // (group, its begin or finish)
   if (start < n) pseudo[start] = 1;
   if (end < n) pseudo[end] = 1;
@@ -942,8 +1051,7 @@ void Graph::assignIds() {
     } else if (validSegment(nd.name)) {
       seg[i] = segment(nd.name);
     } else {
-      made.push_back(sanitiseSegment(nd.name));
-      seg[i] = segment(made.back());
+      seg[i] = segment(made.copy(sanitiseSegment(nd.name)));
     }
     if (isGroup(nd)) {
       claims.emplace_back(i, nd.begin);
@@ -984,34 +1092,31 @@ void Graph::assignIds() {
   }
 
   // Paths, parents first (every parent has a lower index, so its id is set);
-  // a group names its Start and End as soon as it is named itself.
+  // a group names its Start and End as soon as it is named itself. Each id
+  // is written once, straight into the graph's text.
+  Store& text = store();
+  auto join = [&](std::string_view above, std::string_view own) -> std::string_view {
+    char* p = text.text(above.size() + 1 + own.size());
+    std::memcpy(p, above.data(), above.size());
+    p[above.size()] = '/';
+    std::memcpy(p + above.size() + 1, own.data(), own.size());
+    return {p, above.size() + 1 + own.size()};
+  };
   if (start < n) nodes_[start].id = "start";
   if (end < n) nodes_[end].id = "end";
-  std::string path;
   for (NodeId i = 0; i < n; ++i) {
     if (pseudo[i]) continue;
     Node& nd = nodes_[i];
     const std::string_view own = seg[i].text;
     if (key[i] != n) {
-      const std::string& above = nodes_[key[i]].id;
-      path.clear();
-      path.reserve(above.size() + 1 + own.size());
-      path += above;
-      path += '/';
-      path += own;
-      nd.id = path;
+      nd.id = join(nodes_[key[i]].id, own);
     } else {
-      nd.id = own;
+      // A top-level segment that is the node's name is its id as it stands.
+      nd.id = own.data() == nd.name.data() ? own : text.text(own);
     }
     if (isGroup(nd)) {
       for (NodeId p : {nd.begin, nd.finish}) {
-        if (p < n && owner[p] == i) {
-          std::string& id = nodes_[p].id;
-          id.clear();
-          id.reserve(nd.id.size() + 6);
-          id += nd.id;
-          id += p == nd.begin ? "/start" : "/end";
-        }
+        if (p < n && owner[p] == i) nodes_[p].id = join(nd.id, p == nd.begin ? "start" : "end");
       }
     }
   }
@@ -1024,77 +1129,26 @@ ArgumentList::ArgumentList(std::vector<Argument> arguments) {
   size_ = static_cast<uint32_t>(owned_->size());
 }
 
-namespace {
-size_t argumentHeap(const Argument& a) {
-  return stringHeap(a.param) + stringHeap(a.slot) + stringHeap(a.representation) +
-         stringHeap(a.field) + stringHeap(a.symbol) + stringHeap(a.text);
-}
-}  // namespace
-
 size_t ArgumentList::ownedHeapBytes() const {
   if (!owned_) return 0;
-  // The shared block: the vector with its control block, then its elements.
-  size_t b = sizeof(*owned_) + 2 * sizeof(long) + owned_->capacity() * sizeof(Argument);
-  for (const Argument& a : *owned_) b += argumentHeap(a);
+  // The shared block: the vector with its control block, then its elements
+  // (whose strings are views of text kept elsewhere).
+  const size_t b = sizeof(*owned_) + 2 * sizeof(long) + owned_->capacity() * sizeof(Argument);
   return b / static_cast<size_t>(owned_.use_count());
 }
 
-/// The arguments of a graph's calls, in chunks that never move once filled,
-/// so that the nodes' views stay valid as more are added.
-class Graph::ArgumentStore {
- public:
-  ArgumentList keep(std::vector<Argument>& arguments) {
-    const size_t n = arguments.size();
-    if (n == 0) return {};
-    std::vector<Argument>& c = room(n);
-    const size_t at = c.size();
-    for (Argument& a : arguments) c.push_back(std::move(a));
-    return ArgumentList::view(c.data() + at, n);
-  }
-  ArgumentList make(size_t n, Argument*& out) {
-    out = nullptr;
-    if (n == 0) return {};
-    std::vector<Argument>& c = room(n);
-    const size_t at = c.size();
-    c.resize(at + n);  // within the reserved capacity: nothing moves
-    out = c.data() + at;
-    return ArgumentList::view(out, n);
-  }
-  size_t heapBytes() const {
-    // Arguments made in place are filled after make(): their strings are
-    // counted here, not as they are added.
-    size_t b = chunks_.capacity() * sizeof(chunks_[0]);
-    for (const auto& c : chunks_) {
-      b += c.capacity() * sizeof(Argument);
-      for (const Argument& a : c) b += argumentHeap(a);
-    }
-    return b;
-  }
+Graph::Store& Graph::store() {
+  if (!store_) store_ = std::make_shared<Store>();
+  return *store_;
+}
 
- private:
-  /// A chunk with room for n more.
-  std::vector<Argument>& room(size_t n) {
-    if (chunks_.empty() || chunks_.back().capacity() - chunks_.back().size() < n) {
-      chunks_.emplace_back();
-      chunks_.back().reserve(std::max(kChunk, n));
-    }
-    return chunks_.back();
-  }
-  // 256 arguments: a 54 KiB chunk, below malloc's mmap threshold.
-  static constexpr size_t kChunk = 256;
-
-  std::vector<std::vector<Argument>> chunks_;
-};
+std::string_view Graph::keep(std::string_view s) { return s.empty() ? s : store().text(s); }
 
 ArgumentList Graph::keepArguments(std::vector<Argument>& arguments) {
-  if (!arguments_) arguments_ = std::make_shared<ArgumentStore>();
-  return arguments_->keep(arguments);
+  return store().keep(arguments);
 }
 
-ArgumentList Graph::newArguments(size_t n, Argument*& out) {
-  if (!arguments_) arguments_ = std::make_shared<ArgumentStore>();
-  return arguments_->make(n, out);
-}
+ArgumentList Graph::newArguments(size_t n, Argument*& out) { return store().make(n, out); }
 
 namespace {
 size_t clauseHeap(const std::shared_ptr<const EnsureClause>& c) {
@@ -1111,11 +1165,10 @@ size_t Graph::memoryBytes() const {
   size_t b = vectorHeap(nodes_) + vectorHeap(edges_) + vectorHeap(out_ends_) +
              vectorHeap(in_ends_) + vectorHeap(next_out_) + vectorHeap(next_in_) +
              stringHeap(source_name);
-  if (arguments_) b += arguments_->heapBytes() / static_cast<size_t>(arguments_.use_count());
+  if (store_) b += store_->heapBytes() / static_cast<size_t>(store_.use_count());
   // A block the nodes share is divided among its owners, so that the sum
   // counts it once (when this graph holds every reference to it).
   for (const Node& n : nodes_) {
-    b += stringHeap(n.id) + stringHeap(n.name) + stringHeap(n.written);
     b += vectorHeap(n.members) + n.arguments.ownedHeapBytes() + clauseHeap(n.ensure_clause);
   }
   return b;

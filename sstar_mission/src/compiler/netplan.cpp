@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -163,16 +164,17 @@ class Planner {
                 break;
               case ir::Argument::Kind::Representation:
               case ir::Argument::Kind::Field:
-                i.arguments.push_back(PlanBinding{a.representation, a.field, std::nullopt});
+                i.arguments.push_back(PlanBinding{std::string(a.representation),
+                                                  std::string(a.field), std::nullopt});
                 // The representations the plan binds by name (runs of one are common).
-                if (last_rep_ == nullptr || *last_rep_ != a.representation) {
-                  reps_.insert(a.representation);
-                  last_rep_ = &a.representation;
+                if (last_rep_.data() == nullptr || last_rep_ != a.representation) {
+                  reps_.emplace(a.representation);
+                  last_rep_ = a.representation;
                 }
                 break;
             }
           }
-          if (seen_types_.insert(n.name).second) mission_types_.insert(n.name);
+          if (seen_types_.insert(n.name).second) mission_types_.emplace(n.name);
           break;
         case NodeKind::While: {
           i.behaviour = sstar::kWhileEnsureBehaviour;
@@ -193,7 +195,7 @@ class Planner {
               i.incompatible_types.push_back(p.behaviour);
           }
           for (NodeId p = n.parent; p != ir::kNoNode; p = node(p).parent) {
-            if (node(p).kind == NodeKind::While) i.incompatible_instances.push_back(node(p).id);
+            if (node(p).kind == NodeKind::While) i.incompatible_instances.emplace_back(node(p).id);
           }
           if (stoppable_[n.index]) addCancel(n);  // after the while-ensure, as it always was
           break;
@@ -206,7 +208,7 @@ class Planner {
 
   void addCancel(const Node& n) {
     PlanInstance c;
-    c.id = n.id + "/cancel";
+    c.id = cat(n.id, "/cancel");
     c.behaviour = sstar::kEndBehaviour;
     c.role = PlanInstance::Role::Cancel;
     c.node = n.index;
@@ -331,8 +333,8 @@ class Planner {
           break;
       }
       const Ids unless = merged(cancels(e.from), cancels(e.to));
-      const std::string& a = node(e.from).id;
-      const std::string& b = node(e.to).id;
+      const std::string_view a = node(e.from).id;
+      const std::string_view b = node(e.to).id;
       switch (e.relation) {
         case Relation::FollowedBy:
         case Relation::StartsWith:
@@ -421,7 +423,8 @@ class Planner {
       if (found != kNone) {
         auto& r = plan_.rules[found];
         r.targets = merged(std::move(r.targets), activation(t.index));
-        r.description += ", " + t.id;
+        r.description += ", ";
+        r.description += t.id;
         continue;
       }
       std::string description;
@@ -455,7 +458,7 @@ class Planner {
         unless = merged(std::move(unless), cancels(t));
       }
       stop(c, sources, sstar::RuleEvent::Ended, unless,
-           "(... " + node(c).id + "]: the list's terminating members ended");
+           cat("(... ", node(c).id, "]: the list's terminating members ended"));
     }
   }
 
@@ -524,7 +527,7 @@ class Planner {
   std::set<std::string> mission_types_;
   std::unordered_set<std::string_view> seen_types_;  ///< views of node names: the quick test
   std::set<std::string> reps_;
-  const std::string* last_rep_ = nullptr;
+  std::string_view last_rep_;  ///< the last representation inserted in reps_
 };
 
 }  // namespace
@@ -712,20 +715,40 @@ sstar::PredicatePtr toPredicate(const ir::Expr& e, sstar::Network& net, const st
 
 }  // namespace
 
-Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
+namespace {
+
+/// instantiate() for a plan it may only read (kConsume false) or one it
+/// consumes (true): then each instance's strings and lists are moved into
+/// the network instead of copied (an allocation or more per instance).
+template <bool kConsume, class Plan>
+Instantiated build(Plan& plan, sstar::Network& net) {
+  static_assert(kConsume != std::is_const_v<Plan>, "only a plan it consumes is modified");
+  auto give = [](auto& v) -> decltype(auto) {
+    if constexpr (kConsume) {
+      return std::move(v);
+    } else {
+      return static_cast<const std::remove_reference_t<decltype(v)>&>(v);
+    }
+  };
   Instantiated out;
   out.instances.reserve(plan.instances.size());
   net.reserve(plan.instances.size(), plan.rules.size());
+  // The mission's Start and End, by id (the network makes sure ids are
+  // unique); they are the first instances of a planned mission. Found
+  // before the ids are given away.
+  size_t start = plan.instances.size(), end = plan.instances.size();
+  for (size_t k = 0; k < plan.instances.size(); ++k) {
+    const std::string& id = plan.instances[k].id;
+    if (start == plan.instances.size() && id == plan.mission_start) start = k;
+    if (end == plan.instances.size() && id == plan.mission_end) end = k;
+    if (start < plan.instances.size() && end < plan.instances.size()) break;
+  }
   // The representations arguments bind: a mission names a few, many times.
   std::unordered_map<std::string_view, std::shared_ptr<sstar::Representation>> reps;
-  for (const auto& pi : plan.instances) {
+  for (auto& pi : plan.instances) {
     sstar::InstanceConfig cfg;
-    cfg.id = pi.id;
-    cfg.label = pi.label;
     cfg.reactive = pi.reactive;
     if (pi.period) cfg.period = sstar::seconds(*pi.period);
-    cfg.incompatible_types = pi.incompatible_types;
-    cfg.incompatible_instances = pi.incompatible_instances;
     // Only the lists that hold something: a missing list is all defaults
     // (InstanceConfig), and most instances have only numbers or only
     // bindings, so this saves a vector per instance.
@@ -737,7 +760,7 @@ Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
     if (bindings) cfg.arguments.reserve(pi.arguments.size());
     if (numbers) cfg.numbers.reserve(pi.arguments.size());
     for (size_t k = 0; k < pi.arguments.size(); ++k) {
-      const auto& a = pi.arguments[k];
+      auto& a = pi.arguments[k];
       if (!a || a->number) {
         if (bindings) cfg.arguments.emplace_back(std::nullopt);
         if (numbers) cfg.numbers.emplace_back(a ? a->number : std::nullopt);
@@ -750,12 +773,17 @@ Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
           throw sstar::ConfigError("instance '" + pi.id + "': representation '" +
                                    a->representation + "' is not in the network");
         }
-        known = reps.emplace(a->representation, std::move(rep)).first;
+        known = reps.emplace(a->representation, std::move(rep)).first;  // kept in the plan
       }
-      cfg.arguments.emplace_back(sstar::Binding{known->second, a->field});
+      cfg.arguments.emplace_back(sstar::Binding{known->second, give(a->field)});
       if (numbers) cfg.numbers.emplace_back(std::nullopt);
     }
     if (pi.predicate) cfg.predicate = toPredicate(*pi.predicate, net, pi.id);
+    // Last, as the messages above name the instance.
+    cfg.id = give(pi.id);
+    cfg.label = give(pi.label);
+    cfg.incompatible_types = give(pi.incompatible_types);
+    cfg.incompatible_instances = give(pi.incompatible_instances);
     sstar::BehaviourInstance& inst = net.addInstance(pi.behaviour, std::move(cfg));
     out.instances.push_back(&inst);
   }
@@ -765,11 +793,14 @@ Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
                                ", which the plan does not create");
     return out.instances[k];
   };
+  // One rule, refilled for each: the network copies what it keeps, so the
+  // vectors and the description keep their capacity from rule to rule
+  // instead of being allocated for each of a million rules.
+  sstar::TemporalRule t;
   for (const auto& r : plan.rules) {
-    sstar::TemporalRule t;
-    t.sources.reserve(r.sources.size());
-    t.targets.reserve(r.targets.size());
-    t.unless_activated.reserve(r.unless_activated.size());
+    t.sources.clear();
+    t.targets.clear();
+    t.unless_activated.clear();
     for (uint32_t k : r.sources) t.sources.push_back(lookup(k, r));
     for (uint32_t k : r.targets) t.targets.push_back(lookup(k, r));
     for (uint32_t k : r.unless_activated) t.unless_activated.push_back(lookup(k, r));
@@ -777,18 +808,22 @@ Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
     t.action = r.action;
     t.delay = sstar::seconds(r.delay);
     t.guard = r.guard;
-    t.description = r.description;
-    net.addRule(std::move(t));
+    t.description.assign(r.description);
+    net.addRule(t);
   }
-  // The mission's Start and End, by id (the network has made sure ids are
-  // unique); they are the first instances of a planned mission.
-  for (size_t k = 0; k < out.instances.size(); ++k) {
-    const std::string& id = plan.instances[k].id;
-    if (out.start == nullptr && id == plan.mission_start) out.start = out.instances[k];
-    if (out.end == nullptr && id == plan.mission_end) out.end = out.instances[k];
-    if (out.start != nullptr && out.end != nullptr) break;
-  }
+  if (start < out.instances.size()) out.start = out.instances[start];
+  if (end < out.instances.size()) out.end = out.instances[end];
   return out;
+}
+
+}  // namespace
+
+Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
+  return build<false>(plan, net);
+}
+
+Instantiated instantiate(NetworkPlan&& plan, sstar::Network& net) {
+  return build<true>(plan, net);
 }
 
 }  // namespace sstar::mission
