@@ -6,7 +6,7 @@ find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES sstar_mission_compiler
+  LIBRARIES sstar_mission_compiler sstar_mission_executive
   CATKIN_DEPENDS sstar_core
 )
 
@@ -36,11 +36,17 @@ target_compile_options(sstar_mission_compiler PRIVATE -Wall -Wextra)
 add_dependencies(sstar_mission_compiler ${catkin_EXPORTED_TARGETS})
 
 # The command-line compiler: check a mission, print its graph or network.
+# The executive's ROS-free parts (issue 5): the trace writer (docs/trace.md).
+add_library(sstar_mission_executive src/executive/trace_writer.cpp)
+target_include_directories(sstar_mission_executive PUBLIC include)
+target_link_libraries(sstar_mission_executive PUBLIC sstar_mission_compiler)
+target_compile_options(sstar_mission_executive PRIVATE -Wall -Wextra)
+
 add_executable(sstar_missionc src/tools/missionc.cpp)
 target_link_libraries(sstar_missionc sstar_mission_compiler)
 target_compile_options(sstar_missionc PRIVATE -Wall -Wextra)
 
-install(TARGETS sstar_mission_compiler sstar_missionc
+install(TARGETS sstar_mission_compiler sstar_mission_executive sstar_missionc
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -65,10 +71,11 @@ if(CATKIN_ENABLE_TESTING)
     test/missionc_test.cpp
     test/netplan_test.cpp
     test/parser_test.cpp
+    test/trace_writer_test.cpp
     test/units_test.cpp
   )
   if(TARGET sstar_mission_test)
-    target_link_libraries(sstar_mission_test sstar_mission_compiler GTest::gtest_main)
+    target_link_libraries(sstar_mission_test sstar_mission_compiler sstar_mission_executive GTest::gtest_main)
     add_dependencies(sstar_mission_test sstar_missionc)
     target_compile_definitions(sstar_mission_test PRIVATE
       SSTAR_MISSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -50,7 +50,7 @@ TRACE = [
     transition(9, 2.0, "W1/B1", "Go", "running", "inhibited", 2),
     transition(10, 2.5, "Collide", "Collide", "running", "active", 0),
     transition(11, 2.5, "W1/B1", "Go", "inhibited", "running", 2),
-    line(12, 3.0, "exception", mission_id=2, exception_seq=1, kind="predicate_failed", source="W1", what="x>1",
+    line(12, 3.0, "exception", mission_id=2, exception_seq=1, kind="predicate-failed", source="W1", what="x>1",
          values={"x": 0.5}),
     transition(13, 4.0, "W1/B1", "Go", "running", "failed", 2),
     transition(14, 4.0, "W1", "sstar::WhileEnsure", "running", "succeeded", 2),
@@ -103,7 +103,7 @@ class TimelineTest(unittest.TestCase):
             with open(os.path.join(d, "t.svg")) as f:
                 svg = f.read()
             self.assertIn("W1/B1 (Go)", svg)
-            self.assertIn("#1 predicate_failed", svg)
+            self.assertIn("#1 predicate-failed", svg)
 
     def test_unknown_mission_is_an_error(self):
         with tempfile.TemporaryDirectory() as d:

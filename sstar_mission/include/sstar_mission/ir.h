@@ -303,6 +303,11 @@ class Graph {
 /// and invalid UTF-8 (graphviz rejects it) as '?'. Shared by both DOT exports.
 std::string dotQuote(std::string_view s);
 
+/// Writes `s` as a JSON string literal (quotes included). Valid UTF-8 passes
+/// through; a byte that is not part of a valid sequence becomes U+FFFD, so
+/// the output parses in any strict JSON reader whatever the input was.
+void writeJsonString(std::ostream& os, std::string_view s);
+
 /// JSON of the whole graph (docs/ir.md). `source` gives line/column for spans.
 void writeJson(std::ostream& os, const Graph& g, const SourceFile& source);
 /// Graphviz DOT in the thesis's figure-9 conventions: S/E pseudo-nodes, W and

@@ -121,10 +121,22 @@ size_t utf8Length(std::string_view s, size_t i) {
   return n;
 }
 
+
+void jsonNumber(std::ostream& os, double v) {
+  // JSON has no inf/nan; null says "no usable value" rather than inventing one.
+  if (std::isfinite(v)) {
+    os << formatNumber(v);
+  } else {
+    os << "null";
+  }
+}
+
+}  // namespace
+
 // A JSON string literal. Valid UTF-8 passes through unchanged; a byte that is
 // not part of a valid sequence becomes U+FFFD, because mission text comes
 // from outside and the output must parse in any strict JSON reader.
-void jsonString(std::ostream& os, std::string_view s) {
+void writeJsonString(std::ostream& os, std::string_view s) {
   static const char kHex[] = "0123456789abcdef";
   os << '"';
   for (size_t i = 0; i < s.size();) {
@@ -168,17 +180,6 @@ void jsonString(std::ostream& os, std::string_view s) {
   }
   os << '"';
 }
-
-void jsonNumber(std::ostream& os, double v) {
-  // JSON has no inf/nan; null says "no usable value" rather than inventing one.
-  if (std::isfinite(v)) {
-    os << formatNumber(v);
-  } else {
-    os << "null";
-  }
-}
-
-}  // namespace
 
 std::string dotQuote(std::string_view s) {
   std::string out = "\"";
@@ -365,7 +366,7 @@ class JsonWriter {
 
   void write() {
     os_ << "{\n  \"schema\": \"sstar_ir/1\",\n  \"source\": ";
-    jsonString(os_, g_.source_name);
+    writeJsonString(os_, g_.source_name);
     os_ << ",\n  \"start\": ";
     ref(g_.start);
     os_ << ",\n  \"end\": ";
@@ -392,7 +393,7 @@ class JsonWriter {
   // which only a hand-built graph can hold).
   void ref(NodeId id) {
     if (id < g_.nodes().size()) {
-      jsonString(os_, g_.node(id).id);
+      writeJsonString(os_, g_.node(id).id);
     } else {
       os_ << "null";
     }
@@ -400,13 +401,13 @@ class JsonWriter {
 
   void key(const char* k) {
     os_ << ", ";
-    jsonString(os_, k);
+    writeJsonString(os_, k);
     os_ << ": ";
   }
 
   void str(const char* k, std::string_view v) {
     key(k);
-    jsonString(os_, v);
+    writeJsonString(os_, v);
   }
 
   void num(const char* k, double v) {
@@ -423,7 +424,7 @@ class JsonWriter {
 
   void node(const Node& n) {
     os_ << "{\"id\": ";
-    jsonString(os_, n.id);
+    writeJsonString(os_, n.id);
     str("kind", nodeKindName(n.kind));
     str("name", n.name);
     if (n.kind == NodeKind::Behaviour) str("written", n.written);
@@ -478,7 +479,7 @@ class JsonWriter {
         if (i) os_ << ", ";
         const Prohibition& p = c.prohibited[i];
         os_ << "{\"behaviour\": ";
-        jsonString(os_, p.behaviour);
+        writeJsonString(os_, p.behaviour);
         str("text", p.text);
         span(p.span);
         os_ << '}';
@@ -492,7 +493,7 @@ class JsonWriter {
     static const char* const kKinds[] = {"default", "number", "representation", "field"};
     const auto k = static_cast<size_t>(a.kind);
     os_ << "{\"kind\": ";
-    jsonString(os_, k < 4 ? kKinds[k] : "unknown");
+    writeJsonString(os_, k < 4 ? kKinds[k] : "unknown");
     str("param", a.param);
     str("slot", a.slot);
     num("value", a.value);
@@ -506,7 +507,7 @@ class JsonWriter {
 
   void expr(const Expr& e) {
     os_ << "{\"op\": ";
-    jsonString(os_, exprOpText(e.op));
+    writeJsonString(os_, exprOpText(e.op));
     key("children");
     os_ << '[';
     for (size_t i = 0; i < e.children.size(); ++i) {
@@ -526,7 +527,7 @@ class JsonWriter {
 
   void edge(const Edge& e) {
     os_ << "{\"relation\": ";
-    jsonString(os_, relationName(e.relation));
+    writeJsonString(os_, relationName(e.relation));
     key("from");
     ref(e.from);
     key("to");
