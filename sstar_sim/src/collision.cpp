@@ -23,6 +23,7 @@
 #include <btBulletCollisionCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -439,6 +440,11 @@ struct CollisionWorld::Impl {
   std::vector<Eigen::Vector3d> ray_dir;
   std::vector<double> ray_len;
   std::vector<uint8_t> ray_hit;
+  // The cone's ray directions in the sonar's own frame, for the last cone
+  // shape asked for: a ring's sonars all have the same cone, so the
+  // trigonometry is done once, not 25 sines and cosines a reading.
+  std::vector<Eigen::Vector3d> cone_dirs;
+  std::array<double, 6> cone_key{};  // h_samples, v_samples, h_min, h_max, v_min, v_max
 
   static btDefaultCollisionConstructionInfo smallPools() {
     btDefaultCollisionConstructionInfo info;
@@ -456,6 +462,7 @@ struct CollisionWorld::Impl {
     robot_hits.reserve(256);
     order.reserve(512);
     ray_dir.reserve(64);
+    cone_dirs.reserve(64);
     ray_len.reserve(64);
     ray_hit.reserve(64);
   }
@@ -879,28 +886,37 @@ struct CollisionWorld::Impl {
     ray_dir.resize(count);
     ray_len.resize(count);
     ray_hit.resize(count);
-    auto angle = [](double lo, double hi, int n, int i) {
-      return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1);
-    };
+    const std::array<double, 6> key{double(spec.h_samples), double(spec.v_samples), spec.h_min,
+                                    spec.h_max,           spec.v_min,           spec.v_max};
+    if (key != cone_key || cone_dirs.size() != count) {
+      auto angle = [](double lo, double hi, int n, int i) {
+        return n == 1 ? 0.5 * (lo + hi) : lo + (hi - lo) * i / (n - 1);
+      };
+      cone_dirs.resize(count);
+      size_t k = 0;
+      for (int j = 0; j < spec.v_samples; ++j) {
+        const double el = angle(spec.v_min, spec.v_max, spec.v_samples, j);
+        const double ce = std::cos(el), se = std::sin(el);
+        for (int i = 0; i < spec.h_samples; ++i, ++k) {
+          const double az = angle(spec.h_min, spec.h_max, spec.h_samples, i);
+          cone_dirs[k] = Eigen::Vector3d(ce * std::cos(az), ce * std::sin(az), se);
+        }
+      }
+      cone_key = key;
+    }
     // The rays, clipped where they meet the ground: the ground gives no echo
     // (it would, for every downward ray, at a fixed range) but nothing
     // beyond it or under it is heard either.
     Eigen::Vector3d lo = o, hi = o;
-    size_t k = 0;
-    for (int j = 0; j < spec.v_samples; ++j) {
-      const double el = angle(spec.v_min, spec.v_max, spec.v_samples, j);
-      const double ce = std::cos(el), se = std::sin(el);
-      for (int i = 0; i < spec.h_samples; ++i, ++k) {
-        const double az = angle(spec.h_min, spec.h_max, spec.h_samples, i);
-        const Eigen::Vector3d d = Rs * Eigen::Vector3d(ce * std::cos(az), ce * std::sin(az), se);
-        double len = spec.range_max;
-        if (d.z() < 0) len = std::min(len, std::max(0.0, o.z()) / -d.z());
-        ray_dir[k] = d;
-        ray_len[k] = len;
-        const Eigen::Vector3d end = o + len * d;
-        lo = lo.cwiseMin(end);
-        hi = hi.cwiseMax(end);
-      }
+    for (size_t k = 0; k < count; ++k) {
+      const Eigen::Vector3d d = Rs * cone_dirs[k];
+      double len = spec.range_max;
+      if (d.z() < 0) len = std::min(len, std::max(0.0, o.z()) / -d.z());
+      ray_dir[k] = d;
+      ray_len[k] = len;
+      const Eigen::Vector3d end = o + len * d;
+      lo = lo.cwiseMin(end);
+      hi = hi.cwiseMax(end);
     }
     // Broadphase cull with the cone's box: in the open nothing comes back
     // and no ray is cast.
