@@ -63,18 +63,18 @@ void BehaviourInstance::StatusRep::countCycle() {
 }
 
 BehaviourInstance::BehaviourInstance(detail::Runtime& rt, const BehaviourManifest& manifest,
-                                     std::string id, std::unique_ptr<PureBehaviour> pure,
-                                     std::vector<Binding> inputs, std::vector<Binding> outputs,
-                                     const InstanceConfig& cfg)
+                                     std::string id, std::vector<Binding> inputs,
+                                     std::vector<Binding> outputs, const InstanceConfig& cfg,
+                                     InstanceConfig* movable)
     : rt_(rt),
       manifest_(manifest),
       id_(std::move(id)),
-      label_(cfg.label),
-      pure_(std::move(pure)),
+      label_(detail::takeOrCopy(movable, &InstanceConfig::label, cfg)),
       inputs_(std::move(inputs)),
       outputs_(std::move(outputs)),
       incompatible_types_(manifest.incompatible),
-      incompatible_instances_(cfg.incompatible_instances),
+      incompatible_instances_(
+          detail::takeOrCopy(movable, &InstanceConfig::incompatible_instances, cfg)),
       period_(cfg.period ? cfg.period : manifest.period),
       start_mode_(cfg.start_mode.value_or(manifest.start_mode)),
       reactive_(cfg.reactive.value_or(manifest.reactive)),
@@ -88,7 +88,10 @@ BehaviourInstance::BehaviourInstance(detail::Runtime& rt, const BehaviourManifes
 }
 
 void BehaviourInstance::attachDaemons() {
-  daemons_.reserve(manifest_.inputs.size());
+  size_t triggers = 0;
+  for (const SlotSpec& in : manifest_.inputs) triggers += in.trigger ? 1 : 0;
+  if (triggers == 0) return;
+  daemons_.reserve(triggers);
   for (size_t i = 0; i < manifest_.inputs.size(); ++i) {
     if (!manifest_.inputs[i].trigger) continue;
     auto d = std::make_shared<detail::Daemon>(*this, i, rt_.daemon_gate_);

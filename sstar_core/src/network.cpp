@@ -1,6 +1,7 @@
 #include "sstar_core/network.h"
 
 #include <algorithm>
+#include <limits>
 #include <new>
 #include <sstream>
 #include <unordered_set>
@@ -196,19 +197,38 @@ void DaemonGate::close() {
   while (in_flight.load(std::memory_order_seq_cst) != 0) std::this_thread::yield();
 }
 
-RuleState::RuleState(Runtime& rt, TemporalRule rule) : rt_(rt), rule_(std::move(rule)) {
-  const size_t n = rule_.sources.size();
-  unsigned char* at = inline_;
-  if (n > kInline) {
-    more_.reset(new unsigned char[n * sizeof(RuleWatcher)]);  // operator new aligns it
-    at = more_.get();
-  }
-  watchers_ = reinterpret_cast<RuleWatcher*>(at);
-  for (size_t i = 0; i < n; ++i) new (at + i * sizeof(RuleWatcher)) RuleWatcher(this, i);
+size_t RuleState::extraBytes(const TemporalRule& rule) {
+  static_assert(alignof(RuleWatcher) <= alignof(RuleState) &&
+                    sizeof(RuleState) % alignof(RuleWatcher) == 0 &&
+                    sizeof(RuleWatcher) % alignof(BehaviourInstance*) == 0,
+                "the parts follow the state unpadded");
+  return rule.sources.size() * sizeof(RuleWatcher) +
+         (rule.sources.size() + rule.targets.size() + rule.unless_activated.size()) *
+             sizeof(BehaviourInstance*) +
+         rule.description.size();
+}
+
+RuleState::RuleState(Runtime& rt, const TemporalRule& rule)
+    : rt_(rt),
+      delay_(rule.delay),
+      n_sources_(static_cast<uint32_t>(rule.sources.size())),
+      n_targets_(static_cast<uint32_t>(rule.targets.size())),
+      n_unless_(static_cast<uint32_t>(rule.unless_activated.size())),
+      n_description_(static_cast<uint32_t>(rule.description.size())),
+      event_(rule.event),
+      action_(rule.action),
+      guard_(rule.guard) {
+  RuleWatcher* w = watchers();
+  for (size_t i = 0; i < n_sources_; ++i) new (w + i) RuleWatcher(this, i);
+  BehaviourInstance** at = sourcesAt();
+  at = std::copy(rule.sources.begin(), rule.sources.end(), at);
+  at = std::copy(rule.targets.begin(), rule.targets.end(), at);
+  at = std::copy(rule.unless_activated.begin(), rule.unless_activated.end(), at);
+  std::copy(rule.description.begin(), rule.description.end(), reinterpret_cast<char*>(at));
 }
 
 RuleState::~RuleState() {
-  for (size_t i = 0; i < rule_.sources.size(); ++i) watchers_[i].~RuleWatcher();
+  for (size_t i = 0; i < n_sources_; ++i) watchers()[i].~RuleWatcher();
 }
 
 void RuleWatcher::onChange(const ChangeEvent& ev) {
@@ -217,7 +237,7 @@ void RuleWatcher::onChange(const ChangeEvent& ev) {
 
 void RuleState::onSourceEvent(size_t index, const StatusTransition& tr, Time t) {
   bool match = false;
-  switch (rule_.event) {
+  switch (event_) {
     case RuleEvent::Started:
       match = tr.started;
       break;
@@ -235,12 +255,13 @@ void RuleState::onSourceEvent(size_t index, const StatusTransition& tr, Time t) 
   bool complete = false;
   {
     std::lock_guard<std::mutex> lock(lock_);
-    if (!watchers_[index].seen_) {
-      watchers_[index].seen_ = true;
+    RuleWatcher* w = watchers();
+    if (!w[index].seen_) {
+      w[index].seen_ = true;
       ++count_;
     }
-    if (count_ == rule_.sources.size()) {
-      for (size_t i = 0; i < rule_.sources.size(); ++i) watchers_[i].seen_ = false;
+    if (count_ == n_sources_) {
+      for (size_t i = 0; i < n_sources_; ++i) w[i].seen_ = false;
       count_ = 0;
       complete = true;
     }
@@ -249,7 +270,7 @@ void RuleState::onSourceEvent(size_t index, const StatusTransition& tr, Time t) 
 }
 
 bool RuleState::cancelled() const {
-  for (const BehaviourInstance* u : rule_.unless_activated) {
+  for (const BehaviourInstance* u : unlessActivated()) {
     if (u->status().activations > 0) return true;
   }
   return false;
@@ -257,36 +278,34 @@ bool RuleState::cancelled() const {
 
 void RuleState::fire(Time t) {
   if (cancelled()) return;
-  switch (rule_.action) {
+  switch (action_) {
     case RuleAction::Activate:
-      if (rule_.delay.count() > 0) {
-        rt_.timers().at(t + rule_.delay, [this](Time deadline) {
+      if (delay_.count() > 0) {
+        rt_.timers().at(t + delay_, [this](Time deadline) {
           if (cancelled()) return;  // the group was stopped during the delay
           Time now = std::max(deadline, rt_.clock().now());
-          for (BehaviourInstance* target : rule_.targets) target->activate(now);
+          for (BehaviourInstance* target : targets()) target->activate(now);
         });
       } else {
-        for (BehaviourInstance* target : rule_.targets) target->activate(t);
+        for (BehaviourInstance* target : targets()) target->activate(t);
       }
       break;
     case RuleAction::Stop:
-      for (BehaviourInstance* target : rule_.targets)
-        target->end(t, BehaviourState::Succeeded, true);
+      for (BehaviourInstance* target : targets()) target->end(t, BehaviourState::Succeeded, true);
       break;
     case RuleAction::Violation:
-      for (BehaviourInstance* target : rule_.targets) {
+      for (BehaviourInstance* target : targets()) {
         BehaviourStatus s = target->status();
-        bool holds = rule_.guard == RuleGuard::Always ||
-                     (rule_.guard == RuleGuard::NotEnded && !s.ended()) ||
-                     (rule_.guard == RuleGuard::NotStarted && !s.started());
+        bool holds = guard_ == RuleGuard::Always || (guard_ == RuleGuard::NotEnded && !s.ended()) ||
+                     (guard_ == RuleGuard::NotStarted && !s.started());
         if (!holds) continue;
         ExceptionRecord rec;
         rec.stamp = t;
         rec.kind = ExceptionKind::TemporalViolation;
         rec.source = target->id();
-        rec.what = rule_.description;
+        rec.what = std::string(description());
         std::string sources;
-        for (const auto* src : rule_.sources) sources += (sources.empty() ? "" : ",") + src->id();
+        for (const auto* src : this->sources()) sources += (sources.empty() ? "" : ",") + src->id();
         rec.values = {{"sources", Value(sources)}, {"target_state", Value(stateName(s.state()))}};
         rt_.raise(std::move(rec), "sstar/temporal");
       }
@@ -318,7 +337,7 @@ Runtime::~Runtime() {
   // one pass per representation (removing them one by one would cost
   // O(watchers) each).
   std::map<Representation*, std::unordered_set<const Watcher*>> daemons;
-  for (auto& inst : instances_) {
+  for (BehaviourInstance* inst : instances_.items()) {
     for (size_t i = 0, d = 0; i < inst->manifest_.inputs.size() && d < inst->daemons_.size(); ++i) {
       if (inst->manifest_.inputs[i].trigger)
         daemons[inst->inputs_[i].rep.get()].insert(inst->daemons_[d++].get());
@@ -405,11 +424,15 @@ void Network::addRepresentation(std::shared_ptr<Representation> rep) {
 }
 
 void Network::reserve(size_t instances, size_t rules) {
-  std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  rt_->by_id_.reserve(rt_->by_id_.size() + instances);
-  // Most instances of a compiled mission bind a number of their own.
-  rt_->reps_.reserve(rt_->reps_.size() + instances);
-  rt_->rules_.reserve(rt_->rules_.size() + rules);
+  {
+    std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
+    rt_->by_id_.reserve(rt_->by_id_.size() + instances);
+    rt_->instances_.reserve(rt_->instances_.size() + instances);
+    // Most instances of a compiled mission bind a number of their own.
+    rt_->reps_.reserve(rt_->reps_.size() + instances);
+  }
+  std::lock_guard<std::mutex> lock(rt_->rules_->lock);
+  rt_->rules_->rules.reserve(rt_->rules_->rules.size() + rules);
 }
 
 std::shared_ptr<SimpleRepresentation> Network::addNumber(std::string name, double value) {
@@ -446,17 +469,39 @@ std::string joinNames(const std::vector<std::string>& names) {
 }
 }  // namespace
 
-BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceConfig cfg) {
-  const BehaviourRegistry::Entry* entry = rt_->registry_->find(behaviour);
+BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceConfig&& config) {
+  return rt_->addInstance(behaviour, config, &config);
+}
+
+BehaviourInstance& Network::addInstance(const std::string& behaviour,
+                                        const InstanceConfig& config) {
+  return rt_->addInstance(behaviour, config, nullptr);
+}
+
+namespace detail {
+
+BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const InstanceConfig& cfg,
+                                        InstanceConfig* movable) {
+  const BehaviourRegistry::Entry* entry = registry_->find(behaviour);
   if (entry == nullptr) {
     throw ConfigError("unknown behaviour '" + behaviour +
-                      "' (registered: " + joinNames(rt_->registry_->names()) + ")");
+                      "' (registered: " + joinNames(registry_->names()) + ")");
+  }
+  if (cfg.id.empty()) {
+    // The factory sees the default id: a config of its own that has it.
+    InstanceConfig named;
+    if (movable != nullptr) {
+      named = std::move(*movable);
+    } else {
+      named = cfg;
+    }
+    {
+      std::unique_lock<std::shared_mutex> lock(structure_lock_);
+      named.id = behaviour + "#" + std::to_string(++type_counter_[behaviour]);
+    }
+    return addInstance(behaviour, named, &named);
   }
   const BehaviourManifest& m = entry->manifest;
-  if (cfg.id.empty()) {
-    std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
-    cfg.id = behaviour + "#" + std::to_string(++rt_->type_counter_[behaviour]);
-  }
   const std::string& id = cfg.id;
   // Only for messages: made when one is thrown.
   auto where = [&] { return "instance '" + id + "' of " + behaviour; };
@@ -468,9 +513,14 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
 
   std::vector<Binding> inputs(m.inputs.size());
   std::vector<Binding> outputs(m.outputs.size());
-  std::vector<std::shared_ptr<Representation>> numbers;
+  // Declared before the structure lock below: destroyed after it is released.
+  SmallVector<std::shared_ptr<Representation>, 4> numbers;
   auto lookup = [&](const SlotSpec& slot, const char* kind) {
-    auto rep = representation(slot.default_rep);
+    std::shared_ptr<Representation> rep;
+    {
+      std::shared_lock<std::shared_mutex> lock(structure_lock_);
+      if (const auto* r = reps_.find(slot.default_rep)) rep = *r;
+    }
     if (!rep)
       throw ConfigError(where() + ": the default of " + kind + " '" + slot.name +
                         "' names representation '" + slot.default_rep +
@@ -496,7 +546,7 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
       inputs[slot] = **arg;
     } else if (number || (!inputs[slot].rep && p.default_number)) {
       // Added to the network only once every check has passed.
-      auto rep = std::make_shared<SimpleRepresentation>(detail::joined(id, ".", p.name),
+      auto rep = std::make_shared<SimpleRepresentation>(joined(id, ".", p.name),
                                                         number ? *number : *p.default_number);
       numbers.push_back(rep);
       inputs[slot] = Binding{rep, ""};
@@ -543,34 +593,51 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour, InstanceCo
   if (cfg.period && (cfg.period->count() <= 0 || *cfg.period > seconds(1e6))) {
     throw ConfigError(where() + ": the period must be positive and at most 1e6 s");
   }
-  if (instance(id) != nullptr) throw ConfigError("an instance with id '" + id + "' already exists");
+  const uint64_t id_hash = by_id_.hash(id);  // for this lookup and the insert below
+  {
+    std::shared_lock<std::shared_mutex> lock(structure_lock_);
+    if (by_id_.find(id, id_hash) != nullptr)
+      throw ConfigError("an instance with id '" + id + "' already exists");
+  }
 
+  // Declared before the structure lock: a pure behaviour (user code) is
+  // never destroyed under it, even when adding fails.
   std::unique_ptr<PureBehaviour> pure = entry->factory(cfg);
   if (!pure) throw ConfigError(where() + ": the behaviour's factory returned nothing");
-  // The id moves into the instance (the factory has seen it): from here on
-  // it is ref.id().
-  std::unique_ptr<BehaviourInstance> inst(new BehaviourInstance(
-      *rt_, m, std::move(cfg.id), std::move(pure), std::move(inputs), std::move(outputs), cfg));
-  BehaviourInstance& ref = *inst;
-  std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  // Inserted straight away (one lookup each) and taken out again if a later
-  // one is taken: nothing of the instance stays when it throws. Keyed by the
-  // instance's own id.
-  if (!rt_->by_id_.insert(&ref))
-    throw ConfigError("an instance with id '" + ref.id() + "' already exists");
+  std::unique_lock<std::shared_mutex> lock(structure_lock_);
+  // The id (and, from a movable config, the label and incompatible lists)
+  // moves into the instance (the factory has seen them): from here on it is
+  // inst->id().
+  BehaviourInstance* inst =
+      instances_.emplace(0, *this, m, takeOrCopy(movable, &InstanceConfig::id, cfg),
+                         std::move(inputs), std::move(outputs), cfg, movable);
+  inst->pure_ = std::move(pure);
+  // Taken out again, with everything inserted for it, if a later insert
+  // fails: nothing of the instance stays when it throws.
+  auto fail = [&](std::string message) {
+    pure = std::move(inst->pure_);
+    instances_.destroyLast(inst, 0);
+    throw ConfigError(message);
+  };
+  // Keyed by the instance's own id.
+  if (!by_id_.insert(inst, id_hash))
+    fail("an instance with id '" + inst->id() + "' already exists");
   for (size_t k = 0; k < numbers.size(); ++k) {
-    if (rt_->reps_.insert(numbers[k])) continue;
-    for (size_t j = 0; j < k; ++j) rt_->reps_.erase(numbers[j]->name());
-    rt_->by_id_.erase(ref.id());
-    throw ConfigError("instance '" + ref.id() + "' of " + behaviour + ": representation '" +
-                      numbers[k]->name() + "' already exists");
+    if (reps_.insert(numbers[k])) continue;
+    for (size_t j = 0; j < k; ++j) reps_.erase(numbers[j]->name());
+    by_id_.erase(inst->id());
+    fail("instance '" + inst->id() + "' of " + behaviour + ": representation '" +
+         numbers[k]->name() + "' already exists");
   }
-  rt_->by_type_[behaviour].push_back(&ref);
-  rt_->instances_.push_back(std::move(inst));
+  auto known = by_manifest_.find(&m);
+  if (known == by_manifest_.end()) known = by_manifest_.emplace(&m, &by_type_[behaviour]).first;
+  known->second->push_back(inst);
   lock.unlock();
-  ref.attachDaemons();
-  return ref;
+  inst->attachDaemons();
+  return *inst;
 }
+
+}  // namespace detail
 
 BehaviourInstance* Network::instance(const std::string& id) const {
   std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
@@ -580,10 +647,7 @@ BehaviourInstance* Network::instance(const std::string& id) const {
 
 std::vector<BehaviourInstance*> Network::instances() const {
   std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  std::vector<BehaviourInstance*> out;
-  out.reserve(rt_->instances_.size());
-  for (const auto& i : rt_->instances_) out.push_back(i.get());
-  return out;
+  return rt_->instances_.items();
 }
 
 std::vector<BehaviourInstance*> Network::instancesOf(const std::string& behaviour) const {
@@ -592,7 +656,7 @@ std::vector<BehaviourInstance*> Network::instancesOf(const std::string& behaviou
   return it == rt_->by_type_.end() ? std::vector<BehaviourInstance*>{} : it->second;
 }
 
-void Network::addRule(TemporalRule rule) {
+void Network::addRule(const TemporalRule& rule) {
   if (rule.sources.empty())
     throw ConfigError("temporal rule '" + rule.description + "' has no source");
   if (rule.targets.empty())
@@ -600,6 +664,12 @@ void Network::addRule(TemporalRule rule) {
   if (rule.delay.count() < 0 || rule.delay > seconds(1e6)) {
     throw ConfigError("temporal rule '" + rule.description +
                       "': the delay must be between 0 and 1e6 s");
+  }
+  // The rule state counts its parts in 32 bits.
+  constexpr size_t kMaxPart = std::numeric_limits<uint32_t>::max();
+  if (rule.sources.size() > kMaxPart || rule.targets.size() > kMaxPart ||
+      rule.unless_activated.size() > kMaxPart || rule.description.size() > kMaxPart) {
+    throw ConfigError("temporal rule: too many instances or too long a description");
   }
   {
     // An instance belongs to the network whose runtime made it; instances
@@ -622,14 +692,16 @@ void Network::addRule(TemporalRule rule) {
                           "': an unless_activated instance is not in this network");
     }
   }
-  auto state = std::make_shared<detail::RuleState>(*rt_, std::move(rule));
-  const auto& sources = state->rule().sources;
-  for (size_t i = 0; i < sources.size(); ++i) {
-    // Shares the state's ownership: no allocation per watcher.
-    sources[i]->status_.addWatcher(std::shared_ptr<Watcher>(state, &state->watcher(i)));
+  detail::RuleStore& store = *rt_->rules_;
+  detail::RuleState* state;
+  {
+    std::lock_guard<std::mutex> lock(store.lock);
+    state = store.rules.emplace(detail::RuleState::extraBytes(rule), *rt_, rule);
   }
-  std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  rt_->rules_.push_back(std::move(state));
+  for (size_t i = 0; i < rule.sources.size(); ++i) {
+    // Shares the store's ownership: no allocation per watcher.
+    rule.sources[i]->status_.addWatcher(std::shared_ptr<Watcher>(rt_->rules_, &state->watcher(i)));
+  }
 }
 
 void Network::start() {

@@ -88,14 +88,22 @@ void BehaviourRegistry::add(BehaviourManifest manifest, Factory factory) {
     throw std::invalid_argument("behaviour '" + manifest.name + "' is already registered");
   }
   std::string name = manifest.name;
-  entries_.emplace(std::move(name),
-                   std::make_unique<Entry>(Entry{std::move(manifest), std::move(factory)}));
+  auto added = entries_
+                   .emplace(std::move(name),
+                            std::make_unique<Entry>(Entry{std::move(manifest), std::move(factory)}))
+                   .first;
+  try {
+    index_.emplace(added->second->manifest.name, added->second.get());
+  } catch (...) {
+    entries_.erase(added);  // in both or in neither
+    throw;
+  }
 }
 
 const BehaviourRegistry::Entry* BehaviourRegistry::find(const std::string& name) const {
   std::lock_guard<std::mutex> lock(lock_);
-  auto it = entries_.find(name);
-  return it == entries_.end() ? nullptr : it->second.get();
+  auto it = index_.find(name);
+  return it == index_.end() ? nullptr : it->second;
 }
 
 std::vector<std::string> BehaviourRegistry::names() const {

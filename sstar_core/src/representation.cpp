@@ -10,7 +10,10 @@
 namespace sstar {
 
 Representation::Representation(std::string name, std::string type)
-    : name_(std::move(name)), type_(std::move(type)) {}
+    : name_(std::move(name)), own_type_(std::move(type)), type_(&own_type_) {}
+
+Representation::Representation(std::string name, SharedType type)
+    : name_(std::move(name)), type_(type.name) {}
 
 Representation::~Representation() = default;
 

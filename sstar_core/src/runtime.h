@@ -14,7 +14,7 @@
 //      status lock -> trace lock;  exception-queue lock -> trace lock
 //      ManualClock set lock -> timer-service lock (its change listener)
 //      idle-monitor lock -> executor counter (atomic) / timer-service lock
-//    The trace lock is a leaf. Inhibition changes made under
+//    The trace lock and the RuleStore's lock are leaves. Inhibition changes made under
 //    inhibition_lock_ reach watchers only after it is released
 //    (DispatchScope), and a resumed instance sends its own inhibitions from
 //    its task, so the lock is never taken recursively.
@@ -24,8 +24,10 @@
 //  - Watchers run after the write lock is released, in the writer's thread.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -37,6 +39,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -59,6 +62,136 @@ std::string joined(const Parts&... parts) {
   return s;
 }
 
+/// Memory handed out in order from chunks of 32 KiB, freed all at once with
+/// the arena; it runs no destructors (see Pool). A compiled mission makes a
+/// million instances and rules: heap allocations, scattered over a heap that
+/// the network before left fragmented, were a third of the cost of building
+/// them. Chunks stay below glibc's mmap threshold, so they
+/// reuse freed heap memory rather than fault in fresh pages. Not
+/// thread-safe: the owner serialises allocate() and unallocate().
+class Arena {
+ public:
+  Arena() = default;
+  Arena(const Arena&) = delete;
+  Arena& operator=(const Arena&) = delete;
+  /// `bytes` of storage aligned for `align` (at most alignof(max_align_t)),
+  /// valid until the arena is destroyed.
+  void* allocate(size_t bytes, size_t align) {
+    size_t at = (used_ + align - 1) & ~(align - 1);
+    if (chunks_.empty() || at + bytes > capacity_) {
+      // A big request gets a chunk of its own; the current chunk stays current.
+      if (bytes > kChunk / 4)
+        return chunks_.emplace(chunks_.begin(), new Chunk[chunkUnits(bytes)])->get();
+      chunks_.emplace_back(new Chunk[chunkUnits(kChunk)]);
+      capacity_ = kChunk;
+      at = 0;
+    }
+    used_ = at + bytes;
+    return reinterpret_cast<unsigned char*>(chunks_.back().get()) + at;
+  }
+  /// Gives back the latest allocation (its construction failed), if nothing
+  /// was allocated since; otherwise its bytes stay unused until the end.
+  void unallocate(void* p, size_t bytes) {
+    if (chunks_.empty()) return;
+    auto* base = reinterpret_cast<unsigned char*>(chunks_.back().get());
+    if (static_cast<unsigned char*>(p) + bytes == base + used_ && p >= base)
+      used_ = static_cast<size_t>(static_cast<unsigned char*>(p) - base);
+  }
+
+ private:
+  static constexpr size_t kChunk = 32 * 1024;
+  using Chunk = std::aligned_storage_t<alignof(std::max_align_t), alignof(std::max_align_t)>;
+  static size_t chunkUnits(size_t bytes) { return (bytes + sizeof(Chunk) - 1) / sizeof(Chunk); }
+  std::vector<std::unique_ptr<Chunk[]>> chunks_;  // the current chunk is the last
+  size_t used_ = 0;
+  size_t capacity_ = 0;
+};
+
+/// Objects of type T (each optionally followed by extra bytes of its own)
+/// in an Arena, kept in order of creation and destroyed in that order with
+/// the pool. Not thread-safe: the owner serialises every call.
+template <class T>
+class Pool {
+ public:
+  Pool() = default;
+  Pool(const Pool&) = delete;
+  Pool& operator=(const Pool&) = delete;
+  ~Pool() {
+    for (T* t : items_) t->~T();
+  }
+  /// Constructs a T in storage of sizeof(T) + extra bytes and keeps it.
+  template <class... Args>
+  T* emplace(size_t extra, Args&&... args) {
+    // Room to keep it first (growing geometrically): keeping it cannot throw
+    // once it is made.
+    if (items_.size() == items_.capacity()) items_.reserve(std::max<size_t>(16, 2 * items_.size()));
+    void* p = arena_.allocate(sizeof(T) + extra, alignof(T));
+    T* t;
+    try {
+      t = new (p) T(std::forward<Args>(args)...);
+    } catch (...) {
+      arena_.unallocate(p, sizeof(T) + extra);
+      throw;
+    }
+    items_.push_back(t);
+    return t;
+  }
+  /// Destroys the latest object (which must be `t`, made with `extra`).
+  void destroyLast(T* t, size_t extra) {
+    items_.pop_back();
+    t->~T();
+    arena_.unallocate(t, sizeof(T) + extra);
+  }
+  void reserve(size_t n) { items_.reserve(n); }
+  size_t size() const { return items_.size(); }
+  const std::vector<T*>& items() const { return items_; }
+
+ private:
+  Arena arena_;
+  std::vector<T*> items_;
+};
+
+/// The field of `cfg` moved out of `*movable` when that is non-null (it is
+/// then `&cfg`), else a copy. (`movable ? std::move(a) : b` would copy both
+/// ways: with `b` const, the conditional's type is a const prvalue.)
+template <class T>
+T takeOrCopy(InstanceConfig* movable, T InstanceConfig::*field, const InstanceConfig& cfg) {
+  if (movable != nullptr) return std::move(movable->*field);
+  return cfg.*field;
+}
+
+/// A vector whose first N elements live in place: no allocation for the
+/// usual few.
+template <class T, size_t N>
+class SmallVector {
+ public:
+  void push_back(T v) {
+    if (size_ < N) {
+      inline_[size_] = std::move(v);
+    } else {
+      more_.push_back(std::move(v));
+    }
+    ++size_;
+  }
+  T& operator[](size_t i) { return i < N ? inline_[i] : more_[i - N]; }
+  size_t size() const { return size_; }
+
+ private:
+  T inline_[N]{};
+  std::vector<T> more_;
+  size_t size_ = 0;
+};
+
+/// A view of `size` consecutive T.
+template <class T>
+struct Span {
+  T* data = nullptr;
+  size_t size = 0;
+  T* begin() const { return data; }
+  T* end() const { return data + size; }
+  T& operator[](size_t i) const { return data[i]; }
+};
+
 /// A hash table of values that carry their own name (an instance's id, a
 /// representation's name), for the network's lookups by name. Open
 /// addressing with the hash kept in the slot: a lookup touches one slot and,
@@ -68,27 +201,41 @@ std::string joined(const Parts&... parts) {
 template <class V, class NameOf>
 class NameTable {
  public:
+  /// The hash of `name`, for the overloads below that take it (so that a
+  /// lookup and then an insert of the same name hash it once).
+  static uint64_t hash(std::string_view s) {
+    uint64_t h = std::hash<std::string_view>()(s);
+    // The slot is picked by the low bits: mix the high ones in.
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    return h == 0 ? 1 : h;  // 0 marks an empty slot
+  }
   /// The value named `name`, or null.
-  V* find(std::string_view name) {
+  V* find(std::string_view name) { return find(name, hash(name)); }
+  V* find(std::string_view name, uint64_t h) {
     if (size_ == 0) return nullptr;
-    const uint64_t h = hash(name);
     for (size_t i = h & mask_;; i = (i + 1) & mask_) {
       Slot& s = slots_[i];
-      if (!s.used) return nullptr;
+      if (s.hash == 0) return nullptr;
       if (s.hash == h && NameOf()(s.value) == name) return &s.value;
     }
   }
   const V* find(std::string_view name) const { return const_cast<NameTable*>(this)->find(name); }
   /// Adds `v` unless a value of the same name is there; whether it was added.
   bool insert(V v) {
+    const uint64_t h = hash(NameOf()(v));
+    return insert(std::move(v), h);
+  }
+  /// The same, given the hash of v's name.
+  bool insert(V v, uint64_t h) {
     if (2 * (size_ + 1) > slots_.size()) grow(2 * (size_ + 1));
     const std::string_view name = NameOf()(v);
-    const uint64_t h = hash(name);
     size_t i = h & mask_;
-    for (; slots_[i].used; i = (i + 1) & mask_) {
+    for (; slots_[i].hash != 0; i = (i + 1) & mask_) {
       if (slots_[i].hash == h && NameOf()(slots_[i].value) == name) return false;
     }
-    slots_[i] = Slot{h, true, std::move(v)};
+    slots_[i] = Slot{h, std::move(v)};
     ++size_;
     return true;
   }
@@ -98,12 +245,12 @@ class NameTable {
     const uint64_t h = hash(name);
     size_t i = h & mask_;
     for (;; i = (i + 1) & mask_) {
-      if (!slots_[i].used) return;
+      if (slots_[i].hash == 0) return;
       if (slots_[i].hash == h && NameOf()(slots_[i].value) == name) break;
     }
     // Backward-shift deletion: later members of the run move up, so that no
     // lookup stops early at the hole.
-    for (size_t j = (i + 1) & mask_; slots_[j].used; j = (j + 1) & mask_) {
+    for (size_t j = (i + 1) & mask_; slots_[j].hash != 0; j = (j + 1) & mask_) {
       const size_t home = slots_[j].hash & mask_;
       if (((j - home) & mask_) >= ((j - i) & mask_)) {
         slots_[i] = std::move(slots_[j]);
@@ -121,24 +268,15 @@ class NameTable {
   template <class F>
   void forEach(F&& f) const {
     for (const Slot& s : slots_) {
-      if (s.used) f(s.value);
+      if (s.hash != 0) f(s.value);
     }
   }
 
  private:
   struct Slot {
-    uint64_t hash = 0;
-    bool used = false;
+    uint64_t hash = 0;  // of the value's name; 0 = empty (hash() never returns 0)
     V value{};
   };
-  static uint64_t hash(std::string_view s) {
-    uint64_t h = std::hash<std::string_view>()(s);
-    // The slot is picked by the low bits: mix the high ones in.
-    h ^= h >> 33;
-    h *= 0xff51afd7ed558ccdull;
-    h ^= h >> 33;
-    return h;
-  }
   void grow(size_t at_least) {
     size_t n = 16;
     while (n < at_least) n *= 2;
@@ -147,9 +285,9 @@ class NameTable {
     slots_.resize(n);
     mask_ = n - 1;
     for (Slot& o : old) {
-      if (!o.used) continue;
+      if (o.hash == 0) continue;
       size_t i = o.hash & mask_;
-      while (slots_[i].used) i = (i + 1) & mask_;
+      while (slots_[i].hash != 0) i = (i + 1) & mask_;
       slots_[i] = std::move(o);
     }
   }
@@ -276,45 +414,75 @@ class RuleState;
 
 /// A rule's watcher on the status of one of its sources. It lives inside
 /// its RuleState; the source holds it through a shared_ptr that shares the
-/// state's ownership, so the state lives as long as any source may notify.
+/// ownership of the network's RuleStore, so the state lives as long as any
+/// source may notify.
 class RuleWatcher final : public Watcher {
  public:
-  RuleWatcher(RuleState* rule, size_t index) : rule_(rule), index_(index) {}
+  RuleWatcher(RuleState* rule, size_t index) : rule_(rule), index_(static_cast<uint32_t>(index)) {}
   void onChange(const ChangeEvent& ev) override;
 
  private:
   friend class RuleState;
   RuleState* rule_;
-  size_t index_;
+  uint32_t index_;
   bool seen_ = false;  // guarded by the rule's lock: the event since it last fired
 };
 
-/// The state of one temporal rule (its join) and its watchers on the sources,
-/// in one allocation with them (a mission has millions of rules).
+/// The state of one temporal rule (its join) with everything of the rule
+/// it keeps, in one piece of its network's RuleStore: the fixed part, then
+/// one watcher per source, the sources, targets and unless_activated
+/// instances, and the description's characters (a mission has millions of
+/// rules; before, each was an allocation and three vectors and a string).
 class RuleState {
  public:
-  RuleState(Runtime& rt, TemporalRule rule);
+  /// The bytes a RuleState for `rule` needs after itself.
+  static size_t extraBytes(const TemporalRule& rule);
+  /// Copies `rule` into the extraBytes(rule) bytes that follow it.
+  RuleState(Runtime& rt, const TemporalRule& rule);
   ~RuleState();
   RuleState(const RuleState&) = delete;
   RuleState& operator=(const RuleState&) = delete;
   void onSourceEvent(size_t index, const StatusTransition& tr, Time t);
-  const TemporalRule& rule() const { return rule_; }
+  Span<BehaviourInstance* const> sources() const { return {sourcesAt(), n_sources_}; }
   /// The watcher on source i (its address does not change).
-  RuleWatcher& watcher(size_t i) { return watchers_[i]; }
+  RuleWatcher& watcher(size_t i) { return watchers()[i]; }
 
  private:
   void fire(Time t);
   bool cancelled() const;
+  // The parts that follow the state, in the order of extraBytes (addresses
+  // computed, not stored: a mission has millions of rules).
+  RuleWatcher* watchers() const {
+    return reinterpret_cast<RuleWatcher*>(const_cast<RuleState*>(this) + 1);
+  }
+  BehaviourInstance** sourcesAt() const {
+    return reinterpret_cast<BehaviourInstance**>(watchers() + n_sources_);
+  }
+  Span<BehaviourInstance* const> targets() const { return {sourcesAt() + n_sources_, n_targets_}; }
+  Span<BehaviourInstance* const> unlessActivated() const {
+    return {sourcesAt() + n_sources_ + n_targets_, n_unless_};
+  }
+  std::string_view description() const {
+    return {reinterpret_cast<const char*>(sourcesAt() + n_sources_ + n_targets_ + n_unless_),
+            n_description_};
+  }
+
   Runtime& rt_;
-  TemporalRule rule_;
+  const Duration delay_;
   std::mutex lock_;
-  // One watcher per source, never moved: in place for the usual one or two
-  // sources, else in `more_`.
-  static constexpr size_t kInline = 2;
-  alignas(RuleWatcher) unsigned char inline_[kInline * sizeof(RuleWatcher)];
-  std::unique_ptr<unsigned char[]> more_;
-  RuleWatcher* watchers_ = nullptr;
-  size_t count_ = 0;
+  uint32_t count_ = 0;  // guarded by lock_: sources seen since the rule last fired
+  const uint32_t n_sources_, n_targets_, n_unless_, n_description_;
+  const RuleEvent event_;
+  const RuleAction action_;
+  const RuleGuard guard_;
+};
+
+/// A network's rule states. The status watchers of the rules hold the store
+/// (their shared_ptrs alias one shared_ptr to it), so every state lives as
+/// long as a status representation may notify it, and all go together.
+struct RuleStore {
+  std::mutex lock;  // serialises adding to `rules` (a leaf lock)
+  Pool<RuleState> rules;
 };
 
 /// Everything a network's instances share.
@@ -333,6 +501,11 @@ class Runtime {
   /// Emits an exception record into the trace.
   void traceException(const ExceptionRecord& rec);
   void raise(ExceptionRecord rec, std::string_view writer);
+
+  /// Network::addInstance: from `cfg`, moving what the instance keeps out of
+  /// `*movable` when that is non-null (then it is `&cfg`).
+  BehaviourInstance& addInstance(const std::string& behaviour, const InstanceConfig& cfg,
+                                 InstanceConfig* movable);
 
   /// Instances currently registered under the given behaviour types and ids.
   std::vector<BehaviourInstance*> resolve(const std::vector<std::string>& types,
@@ -363,11 +536,16 @@ class Runtime {
     std::string_view operator()(const BehaviourInstance* i) const;
   };
   NameTable<std::shared_ptr<Representation>, RepName> reps_;
-  std::deque<std::unique_ptr<BehaviourInstance>> instances_;
+  // In order of creation, in memory of the network's own (see Arena);
+  // destroyed after the tables below and before reps_.
+  Pool<BehaviourInstance> instances_;
   NameTable<BehaviourInstance*, InstanceId> by_id_;
   std::map<std::string, std::vector<BehaviourInstance*>, std::less<>> by_type_;
+  // by_type_'s list of each behaviour type instantiated so far, by manifest
+  // (registry entries are never removed): no string compares per instance.
+  std::unordered_map<const BehaviourManifest*, std::vector<BehaviourInstance*>*> by_manifest_;
   std::map<std::string, uint64_t, std::less<>> type_counter_;
-  std::vector<std::shared_ptr<RuleState>> rules_;
+  std::shared_ptr<RuleStore> rules_ = std::make_shared<RuleStore>();
 
   // Serialises sending and releasing inhibitions network-wide (taken before
   // status locks and the shared structure lock; never while a status lock is held).

@@ -24,6 +24,8 @@ namespace detail {
 class Runtime;
 class Daemon;
 class RuleState;
+template <class T>
+class Pool;
 struct Task {
   virtual void run() = 0;
   Task* next_task = nullptr;  // intrusive link of the executor's queue
@@ -96,11 +98,14 @@ class BehaviourInstance final : private detail::Task {
   friend class detail::Runtime;
   friend class detail::Daemon;
   friend class detail::RuleState;
+  friend class detail::Pool<BehaviourInstance>;  // makes the instances in the network's memory
   friend class CycleContext;
 
+  /// Takes the label and incompatible lists from `*movable` (which is `&cfg`)
+  /// when it is non-null, else copies them from `cfg`. The network sets pure_.
   BehaviourInstance(detail::Runtime& rt, const BehaviourManifest& manifest, std::string id,
-                    std::unique_ptr<PureBehaviour> pure, std::vector<Binding> inputs,
-                    std::vector<Binding> outputs, const InstanceConfig& cfg);
+                    std::vector<Binding> inputs, std::vector<Binding> outputs,
+                    const InstanceConfig& cfg, InstanceConfig* movable);
 
   /// Registers the trigger daemons (once the network has registered the instance).
   void attachDaemons();

@@ -102,15 +102,20 @@ class Network {
 
   /// Creates an instance of a registered behaviour type, binding its slots
   /// from the config, else the manifest's defaults. Throws ConfigError.
-  BehaviourInstance& addInstance(const std::string& behaviour, InstanceConfig config = {});
+  /// From an rvalue config, the id, label and incompatible lists move into
+  /// the instance; a const config is copied from (and may be reused).
+  BehaviourInstance& addInstance(const std::string& behaviour, InstanceConfig&& config = {});
+  BehaviourInstance& addInstance(const std::string& behaviour, const InstanceConfig& config);
   BehaviourInstance* instance(const std::string& id) const;
   std::vector<BehaviourInstance*> instances() const;
   std::vector<BehaviourInstance*> instancesOf(const std::string& behaviour) const;
 
   /// Adds a temporal rule; throws ConfigError for an empty or foreign source/target.
-  void addRule(TemporalRule rule);
-  /// Room for this many more instances and rules: a hint for building a big
-  /// network (a compiled mission), which then grows its tables once.
+  /// The network copies what it keeps into one block of its own.
+  void addRule(const TemporalRule& rule);
+  /// Room for this many more instances and rules (and a number
+  /// representation per instance): a hint for building a big network (a
+  /// compiled mission), which then grows its tables once.
   void reserve(size_t instances, size_t rules);
 
   // --- control (thread-safe) ----------------------------------------------

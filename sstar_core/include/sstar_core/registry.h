@@ -17,7 +17,9 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include "sstar_core/behaviour.h"
@@ -84,7 +86,11 @@ class BehaviourRegistry {
 
  private:
   mutable std::mutex lock_;
-  std::map<std::string, std::unique_ptr<Entry>, std::less<>> entries_;
+  std::map<std::string, std::unique_ptr<Entry>, std::less<>> entries_;  // sorted, for names()
+  // The same entries hashed, keyed by the entries' own names, for find():
+  // a compiled mission looks its behaviour type up a million times, and the
+  // map's string compares cost more than a hash.
+  std::unordered_map<std::string_view, const Entry*> index_;
 };
 
 /// Names of the runtime's pseudo-behaviours.

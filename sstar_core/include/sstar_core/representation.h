@@ -75,7 +75,7 @@ class Representation {
   Representation& operator=(const Representation&) = delete;
 
   const std::string& name() const { return name_; }
-  const std::string& type() const { return type_; }
+  const std::string& type() const { return *type_; }
 
   /// Current version, without locking (0 = never written).
   uint64_t version() const { return version_.load(std::memory_order_acquire); }
@@ -144,6 +144,15 @@ class Representation {
   virtual std::optional<Value> fieldLocked(std::string_view name) const = 0;
   virtual void fieldsLocked(std::vector<std::pair<std::string, Value>>& out) const = 0;
 
+  /// A type name that lives as long as the program (see
+  /// TypedRepresentation::defaultType): shared, not copied. A compiled
+  /// mission has a million status representations, and their type name is
+  /// longer than std::string's small buffer.
+  struct SharedType {
+    const std::string* name;
+  };
+  Representation(std::string name, SharedType type);
+
   /// Records a write; call with rw_ held exclusively. Returns the new version.
   uint64_t commitLocked(std::string_view writer, Time stamp);
   /// Tells the watchers; call after releasing rw_.
@@ -156,7 +165,8 @@ class Representation {
   WatcherList watchersSnapshot() const;
 
   const std::string name_;
-  const std::string type_;
+  const std::string own_type_;     // empty when the type name is shared
+  const std::string* const type_;  // own_type_ or a SharedType's name
   std::atomic<uint64_t> version_{0};
   Time stamp_{0};
   std::string writer_;
@@ -271,8 +281,10 @@ class WriteHandle {
 template <class T>
 class TypedRepresentation : public Representation {
  public:
-  explicit TypedRepresentation(std::string name, T initial = T{},
-                               std::string type = RepresentationTraits<T>::typeName())
+  /// Of type RepresentationTraits<T>::typeName().
+  explicit TypedRepresentation(std::string name, T initial = T{})
+      : Representation(std::move(name), SharedType{&defaultType()}), value_(std::move(initial)) {}
+  explicit TypedRepresentation(std::string name, T initial, std::string type)
       : Representation(std::move(name), std::move(type)), value_(std::move(initial)) {}
 
   ReadHandle<T> read() const { return ReadHandle<T>(rw_, &value_); }
@@ -312,6 +324,13 @@ class TypedRepresentation : public Representation {
   }
   virtual void publishWrite(uint64_t version, Time stamp) const { publish(version, stamp); }
 
+  /// RepresentationTraits<T>::typeName() as a string made once and never
+  /// destroyed (a representation may outlive static destruction).
+  static const std::string& defaultType() {
+    static const std::string* const t = new std::string(RepresentationTraits<T>::typeName());
+    return *t;
+  }
+
   static const FieldTable<T>& table() {
     static const FieldTable<T> t = RepresentationTraits<T>::fields();
     return t;
@@ -343,8 +362,9 @@ class Fusing {
 template <class T>
 class FusingRepresentation : public TypedRepresentation<T>, public Fusing {
  public:
-  explicit FusingRepresentation(std::string name, T base = T{},
-                                std::string type = RepresentationTraits<T>::typeName())
+  explicit FusingRepresentation(std::string name, T base = T{})
+      : TypedRepresentation<T>(std::move(name), base), base_(base) {}
+  explicit FusingRepresentation(std::string name, T base, std::string type)
       : TypedRepresentation<T>(std::move(name), base, std::move(type)), base_(base) {}
 
   /// Replaces `writer`'s contribution and recomputes the value.
