@@ -53,6 +53,8 @@ class SimErrorsTest(unittest.TestCase):
             status, out = run_sim(urdf=urdf, rover_count=1, robots=[])
             self.assertEqual(status, 1, out)
             self.assertIn("left_wheel_joint", out)
+            # A refused description is not published for other nodes.
+            self.assertFalse(rosparam.get_param("/").get("rover1", {}).get("robot_description"))
 
     def test_bad_robots_list(self):
         status, out = run_sim(robots=[{"x": 1}])

@@ -206,12 +206,11 @@ class SimNode {
       // robot_state_publisher read the same description.
       std::string xml;
       std::string source = url;
-      if (!nh_.getParam(name + "/robot_description", xml)) {
-        xml = readFile(resolveUrl(url));
-        nh_.setParam(name + "/robot_description", xml);
-      } else {
+      const bool given = nh_.getParam(name + "/robot_description", xml);
+      if (given)
         source = "/" + name + "/robot_description";
-      }
+      else
+        xml = readFile(resolveUrl(url));
       RoverModel m;
       std::vector<std::string> errors;
       if (!loadRoverModelFromString(xml, source, m, errors)) {
@@ -219,6 +218,9 @@ class SimNode {
         for (const auto& e : errors) all += "\n  " + e;
         throw SimError("rover '" + name + "': its description has errors:" + all);
       }
+      // Published for robot_state_publisher and rviz only once it is known
+      // to be a usable description.
+      if (!given) nh_.setParam(name + "/robot_description", xml);
       for (CameraModel& c : m.cameras) {
         if (cam_w > 0) c.width = cam_w;
         if (cam_h > 0) c.height = cam_h;
