@@ -83,6 +83,7 @@ ASAN_CATKIN := mkdir -p $(ROOT)/devel_asan/lib/python3/dist-packages && \
 
 asan:
 	@scripts/deps.sh test
+	$(ASAN_CATKIN)
 	$(ASAN_CATKIN) tests
 	rm -rf build_asan/test_results
 	-UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
