@@ -20,12 +20,6 @@ uint64_t splitmix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// A rate (Hz) as a whole number of steps, at least one.
-uint64_t periodSteps(double rate, double step) {
-  if (!(rate > 0)) return 1;
-  return std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (rate * step))));
-}
-
 RobotPart::Kind partKind(Shape::Kind k) {
   switch (k) {
     case Shape::Kind::kBox: return RobotPart::Kind::kBox;
@@ -47,6 +41,18 @@ VisualShape::Kind visualKind(Shape::Kind k) {
 PlanarPose planar(const Pose2& p) { return {p.x, p.y, p.yaw}; }
 
 }  // namespace
+
+uint64_t periodSteps(double rate, double step) {
+  if (!(rate > 0)) return 1;
+  return std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (rate * step))));
+}
+
+Eigen::Isometry3d toIsometry(const Pose2& p) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translate(Eigen::Vector3d(p.x, p.y, 0));
+  t.rotate(Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()));
+  return t;
+}
 
 DriveParams driveParams(const RoverModel& m, const SimOptions& o, uint64_t seed) {
   DriveParams p;
@@ -113,7 +119,19 @@ Rover::Rover(std::string name, RoverModel model, const SimOptions& options, uint
   for (const SonarModel& s : model_.sonars) {
     if (!model_.rigidWithBase(s.link))
       throw SimError("rover '" + name_ + "': sonar '" + s.name + "' must be fixed to base_link");
-    sonar_pose_.push_back(linkPoses()[s.link] * s.origin);
+    SonarSpec spec;
+    spec.pose = linkPoses()[s.link] * s.origin;
+    spec.h_samples = s.h_samples;
+    spec.v_samples = s.v_samples;
+    spec.h_min = s.h_min;
+    spec.h_max = s.h_max;
+    spec.v_min = s.v_min;
+    spec.v_max = s.v_max;
+    spec.range_min = s.range_min;
+    spec.range_max = s.range_max;
+    spec.resolution = s.resolution;
+    spec.noise_stddev = options.sonar_noise;
+    sonar_spec_.push_back(spec);
   }
 }
 
@@ -124,13 +142,7 @@ uint32_t Rover::bumperBits(uint64_t contacts) const {
   return bits;
 }
 
-Eigen::Isometry3d Rover::basePose() const {
-  const Pose2& p = drive_.truth();
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translate(Eigen::Vector3d(p.x, p.y, 0));
-  t.rotate(Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()));
-  return t;
-}
+Eigen::Isometry3d Rover::basePose() const { return toIsometry(drive_.truth()); }
 
 void Rover::updateJoints() {
   const DriveJoints j = drive_.joints();
@@ -247,20 +259,7 @@ void Simulator::senseSonars(Rover& r, bool all) {
     const bool due = all || steps_ % r.sonar_period_[i] == r.sonar_phase_[i];
     r.sonar_fresh_[i] = due;
     if (!due) continue;
-    const SonarModel& s = m.sonars[i];
-    SonarSpec spec;
-    spec.pose = r.sonar_pose_[i];
-    spec.h_samples = s.h_samples;
-    spec.v_samples = s.v_samples;
-    spec.h_min = s.h_min;
-    spec.h_max = s.h_max;
-    spec.v_min = s.v_min;
-    spec.v_max = s.v_max;
-    spec.range_min = s.range_min;
-    spec.range_max = s.range_max;
-    spec.resolution = s.resolution;
-    spec.noise_stddev = options_.sonar_noise;
-    r.sonar_ranges_[i] = collision_->sonarRange(r.collision_id_, spec, r.rng_);
+    r.sonar_ranges_[i] = collision_->sonarRange(r.collision_id_, r.sonar_spec_[i], r.rng_);
   }
 }
 

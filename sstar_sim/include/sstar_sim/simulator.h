@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "sstar_sim/collision.h"
 #include "sstar_sim/drive.h"
 #include "sstar_sim/mast.h"
 #include "sstar_sim/rover_model.h"
@@ -28,7 +29,6 @@
 
 namespace sstar::sim {
 
-class CollisionWorld;
 class Renderer;
 struct Image;
 struct VisualShape;
@@ -47,6 +47,13 @@ struct SimOptions {
   double cmd_timeout = 0.5;     // s, brake when velocity commands stop arriving
   double stall_timeout = 2.0;   // s, a blocked distance/turn command aborts after this long
 };
+
+/// A rate (Hz, > 0) as a whole number of steps of `step` s, at least one:
+/// how the simulator schedules sensors, and the node its publications.
+uint64_t periodSteps(double rate, double step);
+
+/// A planar pose as a 3-D transform (z = 0, rotated about z).
+Eigen::Isometry3d toIsometry(const Pose2& p);
 
 /// The drive parameters a rover description implies (geometry and limits
 /// from the URDF, timeouts and noise from the options).
@@ -112,7 +119,7 @@ class Rover {
   std::vector<double> q_, qd_;
   mutable std::vector<Eigen::Isometry3d> link_base_;  // in base_footprint, when not stale
   mutable bool links_stale_ = true;
-  std::vector<Eigen::Isometry3d> sonar_pose_;  // each sonar in base_footprint (rigid)
+  std::vector<SonarSpec> sonar_spec_;  // each sonar's cone, placed in base_footprint (rigid)
   // Collision parts on moving joints (the mast): part index and its shape.
   std::vector<std::pair<int, const LinkShape*>> moving_parts_;
 };

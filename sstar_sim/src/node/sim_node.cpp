@@ -89,23 +89,22 @@ geometry_msgs::Transform toTransform(const Eigen::Isometry3d& t) {
   return m;
 }
 
-Eigen::Isometry3d planarIsometry(const Pose2& p) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translate(Eigen::Vector3d(p.x, p.y, 0));
-  t.rotate(Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitZ()));
-  return t;
-}
-
-// A sim-time schedule: due every `period` steps (at least one).
+// A sim-time schedule: due every `period` steps; a rate of 0 or less turns
+// it off (due only at step 0).
 struct Every {
   uint64_t period = 1;
   bool due(uint64_t step) const { return step % period == 0; }
 };
 
-Every every(double rate, double step) {
-  Every e;
-  e.period = rate > 0 ? std::max<uint64_t>(1, static_cast<uint64_t>(std::llround(1.0 / (rate * step)))) : UINT64_MAX;
-  return e;
+Every every(double rate, double step) { return Every{rate > 0 ? periodSteps(rate, step) : UINT64_MAX}; }
+
+// The answer of an estimate service: `estimate` < 0 means the command is
+// invalid; a running blocking command would refuse it.
+template <class Response>
+void answerEstimate(double estimate, bool refused_by_blocking, Response& res) {
+  res.accepted = estimate >= 0 && !refused_by_blocking;
+  res.message = estimate < 0 ? "invalid command" : refused_by_blocking ? "a blocking command is running" : "";
+  res.estimate = std::max(0.0, estimate);
 }
 
 // Everything one rover publishes and subscribes to.
@@ -118,6 +117,7 @@ struct RoverIo {
   std::vector<ros::Publisher> sonars;
   ros::Publisher image[2], info[2];
   int camera[2] = {-1, -1};
+  double baseline = 0;  // the stereo pair's, for the right camera_info
   ros::ServiceServer locomotor_estimate, mast_estimate;
   // The last refusal of each command topic, reported in the status until
   // a command is accepted.
@@ -336,6 +336,7 @@ class SimNode {
     const RoverModel& m = io.rover->model();
     io.camera[0] = m.left_camera;
     io.camera[1] = m.right_camera;
+    io.baseline = m.stereoBaseline();
     const char* side[2] = {"left", "right"};
     for (int i = 0; i < 2; ++i) {
       if (io.camera[i] < 0) continue;
@@ -353,11 +354,7 @@ class SimNode {
           }
           const Drive& d = p->rover->drive();
           const DriveStatus s = d.status();
-          res.estimate = d.estimate(c);
-          res.accepted = res.estimate >= 0 && !(s.busy && s.blocking && c.mode != DriveMode::kStop);
-          if (res.estimate < 0) res.message = "invalid command";
-          else if (!res.accepted) res.message = "a blocking command is running";
-          res.estimate = std::max(0.0, res.estimate);
+          answerEstimate(d.estimate(c), s.busy && s.blocking && c.mode != DriveMode::kStop, res);
           return true;
         });
     if (io.rover->mast())
@@ -366,11 +363,7 @@ class SimNode {
               "mast/estimate", [p](auto& req, auto& res) {
                 const Mast& mast = *p->rover->mast();
                 const MastStatus s = mast.status();
-                res.estimate = mast.estimate(toMast(req.command));
-                res.accepted = res.estimate >= 0 && !(s.busy && s.blocking);
-                if (res.estimate < 0) res.message = "invalid command";
-                else if (!res.accepted) res.message = "a blocking command is running";
-                res.estimate = std::max(0.0, res.estimate);
+                answerEstimate(mast.estimate(toMast(req.command)), s.busy && s.blocking, res);
                 return true;
               });
   }
@@ -542,8 +535,8 @@ class SimNode {
 
     // REP 105: map -> odom is what a perfect localiser would publish (the
     // odometry's drift), odom -> base_footprint is the odometry.
-    const Eigen::Isometry3d map_base = planarIsometry(g);
-    const Eigen::Isometry3d odom_base = planarIsometry(o.pose);
+    const Eigen::Isometry3d map_base = toIsometry(g);
+    const Eigen::Isometry3d odom_base = toIsometry(o.pose);
     geometry_msgs::TransformStamped ts;
     ts.header.stamp = t;
     ts.header.frame_id = world_frame_;
@@ -620,7 +613,6 @@ class SimNode {
     const int any = io.camera[0] >= 0 ? io.camera[0] : io.camera[1];
     if (!sim_->cameraDue(io.index, any)) return;
     const ros::Time t = now();
-    const double baseline = io.rover->model().stereoBaseline();
     // Both cameras of a stereo pair are stamped with the left optical frame
     // (image_geometry's StereoCameraModel requires one frame; the right
     // camera's offset is in its projection matrix, P[3] = -fx * baseline).
@@ -630,7 +622,7 @@ class SimNode {
       if (io.camera[i] < 0) continue;
       const CameraModel& c = m.cameras[io.camera[i]];
       const CameraIntrinsics k = CameraIntrinsics::fromHfov(c.hfov, c.width, c.height, c.near, c.far);
-      io.info[i].publish(cameraInfo(k, frame, t, i == 1 ? baseline : 0.0));
+      io.info[i].publish(cameraInfo(k, frame, t, i == 1 ? io.baseline : 0.0));
       // Rendering is the expensive part: only when someone looks.
       if (io.image[i].getNumSubscribers() == 0) continue;
       try {
