@@ -64,6 +64,7 @@ if(CATKIN_ENABLE_TESTING)
     test/clock_test.cpp
     test/completion_test.cpp
     test/examples_test.cpp
+    test/group_test.cpp
     test/inhibition_test.cpp
     test/network_test.cpp
     test/predicate_test.cpp

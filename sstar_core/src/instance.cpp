@@ -62,11 +62,12 @@ void BehaviourInstance::StatusRep::countCycle() {
   ++value_.cycles;
 }
 
-BehaviourInstance::BehaviourInstance(detail::Runtime& rt, const BehaviourManifest& manifest,
-                                     std::string id, std::vector<Binding> inputs,
-                                     std::vector<Binding> outputs, const InstanceConfig& cfg,
-                                     InstanceConfig* movable)
+BehaviourInstance::BehaviourInstance(detail::Runtime& rt, detail::Group& group,
+                                     const BehaviourManifest& manifest, std::string id,
+                                     std::vector<Binding> inputs, std::vector<Binding> outputs,
+                                     const InstanceConfig& cfg, InstanceConfig* movable)
     : rt_(rt),
+      group_(&group),
       manifest_(manifest),
       id_(std::move(id)),
       label_(detail::takeOrCopy(movable, &InstanceConfig::label, cfg)),
@@ -94,7 +95,7 @@ void BehaviourInstance::attachDaemons() {
   daemons_.reserve(triggers);
   for (size_t i = 0; i < manifest_.inputs.size(); ++i) {
     if (!manifest_.inputs[i].trigger) continue;
-    auto d = std::make_shared<detail::Daemon>(*this, i, rt_.daemon_gate_);
+    auto d = std::make_shared<detail::Daemon>(*this, i, group_->daemons);
     daemons_.push_back(d);  // reserved: cannot throw after the watcher is added
     inputs_[i].rep->addWatcher(std::move(d));
   }
@@ -121,10 +122,16 @@ bool BehaviourInstance::transition(Time t, F&& f) {
   return true;
 }
 
+GroupId BehaviourInstance::group() const { return group_->id; }
+
 void BehaviourInstance::activate(Time t) {
   bool activated = transition(t, [&](BehaviourStatus& s, StatusTransition&) {
     if (s.lifecycle == BehaviourState::Active || s.lifecycle == BehaviourState::Running)
       return false;
+    // Its group is being removed (read under the status lock, which
+    // removeGroup's stops take after setting it: an activation either
+    // comes before the stop or not at all).
+    if (group_->closing.load(std::memory_order_relaxed)) return false;
     s.lifecycle = BehaviourState::Active;
     ++s.activations;
     s.stopped = false;
@@ -161,7 +168,8 @@ void BehaviourInstance::start(Time t, bool from_task, std::optional<uint32_t> ex
   if (send) sendInhibitions(t);
   if (manifest_.instant) return;
   if (period_ && period_->count() > 0) {
-    rt_.timers().at(t + *period_, [this, epoch](Time deadline) { onTimer(epoch, deadline); });
+    rt_.timers().at(
+        t + *period_, [this, epoch](Time deadline) { onTimer(epoch, deadline); }, group_->id);
   }
   if (!from_task) request(kWakeActivated);
 }
@@ -238,6 +246,9 @@ void BehaviourInstance::sendInhibitions(Time t) {
   // them" atomic: two mutually incompatible instances starting at once on
   // two threads cannot each inhibit the other.
   std::lock_guard<std::mutex> guard(rt_.inhibition_lock_);
+  // A group being removed sends nothing (removeGroup releases, under this
+  // lock, whatever was sent before).
+  if (group_->closing.load(std::memory_order_relaxed)) return;
   bool due = false;
   uint32_t epoch = 0;
   status_.locked([&](BehaviourStatus& s) {
@@ -264,10 +275,13 @@ void BehaviourInstance::releaseInhibitions(Time t, uint32_t epoch) {
   std::lock_guard<std::mutex> guard(rt_.inhibition_lock_);
   // Only the ended activation's inhibitions: a new activation that started
   // in between (a re-armed reactive instance) keeps its own.
+  // While the group is removed, those on its own instances are dropped
+  // without a transition: they go with it.
+  const bool closing = group_->closing.load(std::memory_order_relaxed);
   size_t kept = 0;
   for (auto& h : held_) {
     if (h.second == epoch) {
-      h.first->changeInhibition(-1, t);
+      if (!closing || h.first->group_ != group_) h.first->changeInhibition(-1, t);
     } else {
       held_[kept++] = h;
     }
@@ -305,7 +319,8 @@ void BehaviourInstance::onTimer(uint32_t epoch, Time deadline) {
   // Missed periods (a clock jump) are skipped, not caught up.
   Time next = deadline + period;
   if (next <= now) next = deadline + period * ((now - deadline) / period + 1);
-  rt_.timers().at(next, [this, epoch](Time d) { onTimer(epoch, d); });
+  rt_.timers().at(
+      next, [this, epoch](Time d) { onTimer(epoch, d); }, group_->id);
 }
 
 void BehaviourInstance::request(uint32_t reasons, uint64_t triggers) {
@@ -315,6 +330,8 @@ void BehaviourInstance::request(uint32_t reasons, uint64_t triggers) {
   for (;;) {
     if (s == kIdle) {
       if (sched_.compare_exchange_weak(s, kQueued)) {
+        // Counted until the run is over (removeGroup waits for 0).
+        if (group_->removable) group_->tasks.fetch_add(1, std::memory_order_seq_cst);
         rt_.executor().submit(this);
         return;
       }
@@ -328,12 +345,18 @@ void BehaviourInstance::request(uint32_t reasons, uint64_t triggers) {
 
 void BehaviourInstance::run() {
   sched_.store(kRunning);
+  // Once idle, the instance (and a removable group) may be freed as soon as
+  // the group's count is down: nothing of it is touched after that.
+  detail::Group* const group = group_;
+  detail::Runtime& rt = rt_;
   for (;;) {
     runOnce();
     uint8_t expected = kRunning;
-    if (sched_.compare_exchange_strong(expected, kIdle)) return;
+    if (sched_.compare_exchange_strong(expected, kIdle)) break;
     sched_.store(kRunning);  // was dirty: run again
   }
+  if (group->removable && group->tasks.fetch_sub(1, std::memory_order_seq_cst) == 1)
+    rt.idle_.notify();
 }
 
 void BehaviourInstance::retractContributions(Time t) {
@@ -374,6 +397,11 @@ void BehaviourInstance::runOnce() {
     activation_pending_ = false;
     CycleContext ctx(*this, now, reasons, triggers, s.cycles);
     guarded([&] { pure_->onEnd(ctx, static_cast<EndReason>(end_reason - 1)); });
+  }
+  if (group_->closing.load(std::memory_order_acquire)) {
+    // Its group is being removed: no more cycles (removeGroup ends it).
+    if (!contributed_.empty()) retractContributions(now);
+    return;
   }
   if (s.inhibitions > 0 || s.ended() || s.lifecycle == BehaviourState::Dormant) {
     if (s.lifecycle == BehaviourState::Running && (reasons & kWakeActivated) != 0)

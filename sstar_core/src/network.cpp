@@ -4,6 +4,7 @@
 #include <limits>
 #include <new>
 #include <sstream>
+#include <typeinfo>
 #include <unordered_set>
 
 #include "runtime.h"
@@ -125,24 +126,49 @@ void TimerService::shutdown() {
   if (thread_.joinable()) thread_.join();
 }
 
-void TimerService::at(Time deadline, Callback cb) {
+void TimerService::at(Time deadline, Callback cb, GroupId group) {
   {
     std::lock_guard<std::mutex> lock(lock_);
-    if (stop_) return;
-    heap_.push(Entry{deadline, ++seq_, std::move(cb)});
+    if (stop_ || cancelledLocked(group)) return;
+    heap_.push_back(Entry{deadline, ++seq_, group, std::move(cb)});
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
   }
   cv_.notify_one();
 }
 
+void TimerService::cancel(GroupId group) {
+  std::vector<Entry> dropped;  // destroyed after the lock (nothing user-made, but no need)
+  std::unique_lock<std::mutex> lock(lock_);
+  cancelled_.push_back(group);
+  auto mine = [group](const Entry& e) { return e.group == group; };
+  auto kept = std::stable_partition(heap_.begin(), heap_.end(), [&](const Entry& e) { return !mine(e); });
+  if (kept != heap_.end()) {
+    dropped.assign(std::make_move_iterator(kept), std::make_move_iterator(heap_.end()));
+    heap_.erase(kept, heap_.end());
+    std::make_heap(heap_.begin(), heap_.end(), std::greater<>());
+  }
+  for (Entry& e : batch_) {
+    if (mine(e)) e.cb = nullptr;  // due, not fired yet: the loop skips it
+  }
+  ++cancelling_;
+  done_cv_.wait(lock, [&] { return running_ != static_cast<int64_t>(group); });
+  --cancelling_;
+}
+
+void TimerService::forget(GroupId group) {
+  std::lock_guard<std::mutex> lock(lock_);
+  cancelled_.erase(std::remove(cancelled_.begin(), cancelled_.end(), group), cancelled_.end());
+}
+
 bool TimerService::quiet(Time now) {
   std::lock_guard<std::mutex> lock(lock_);
-  return firing_ == 0 && (heap_.empty() || heap_.top().deadline > now);
+  return firing_ == 0 && (heap_.empty() || heap_.front().deadline > now);
 }
 
 std::optional<Time> TimerService::nextDeadline() {
   std::lock_guard<std::mutex> lock(lock_);
   if (heap_.empty()) return std::nullopt;
-  return heap_.top().deadline;
+  return heap_.front().deadline;
 }
 
 void TimerService::loop() {
@@ -153,23 +179,35 @@ void TimerService::loop() {
       continue;
     }
     Time now = clock_.now();
-    Time deadline = heap_.top().deadline;
+    Time deadline = heap_.front().deadline;
     if (deadline <= now) {
-      std::vector<Entry> due;
-      while (!heap_.empty() && heap_.top().deadline <= now) {
-        due.push_back(std::move(const_cast<Entry&>(heap_.top())));
-        heap_.pop();
+      batch_.clear();
+      while (!heap_.empty() && heap_.front().deadline <= now) {
+        std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+        batch_.push_back(std::move(heap_.back()));
+        heap_.pop_back();
       }
       ++firing_;
-      lock.unlock();
-      for (auto& e : due) {
+      // One by one, each with the lock released: cancel() may drop the
+      // rest of a group's batch meanwhile, and waits for the one running.
+      for (size_t i = 0; i < batch_.size(); ++i) {
+        if (!batch_[i].cb) continue;
+        Callback cb = std::move(batch_[i].cb);
+        batch_[i].cb = nullptr;
+        const Time due = batch_[i].deadline;
+        running_ = batch_[i].group;
+        lock.unlock();
         try {
-          e.cb(e.deadline);
+          cb(due);
         } catch (...) {
           errors_.fetch_add(1);
         }
+        cb = nullptr;
+        lock.lock();
+        running_ = -1;
+        if (cancelling_ > 0) done_cv_.notify_all();
       }
-      lock.lock();
+      batch_.clear();
       --firing_;
       lock.unlock();
       idle_.notify();
@@ -187,9 +225,9 @@ void TimerService::loop() {
 // --- Daemons and rules ----------------------------------------------------
 
 void Daemon::onChange(const ChangeEvent&) {
-  gate_->in_flight.fetch_add(1, std::memory_order_seq_cst);
-  if (gate_->open.load(std::memory_order_seq_cst)) inst_.onTrigger(slot_);
-  gate_->in_flight.fetch_sub(1, std::memory_order_seq_cst);
+  if (!gate_->enter()) return;  // the network is going, or the instance's group
+  GateEntry entered{*gate_};
+  inst_.onTrigger(slot_);
 }
 
 void DaemonGate::close() {
@@ -208,8 +246,8 @@ size_t RuleState::extraBytes(const TemporalRule& rule) {
          rule.description.size();
 }
 
-RuleState::RuleState(Runtime& rt, const TemporalRule& rule)
-    : rt_(rt),
+RuleState::RuleState(RuleStore& store, const TemporalRule& rule)
+    : store_(store),
       delay_(rule.delay),
       n_sources_(static_cast<uint32_t>(rule.sources.size())),
       n_targets_(static_cast<uint32_t>(rule.targets.size())),
@@ -232,7 +270,18 @@ RuleState::~RuleState() {
 }
 
 void RuleWatcher::onChange(const ChangeEvent& ev) {
-  if (ev.transition != nullptr) rule_->onSourceEvent(index_, *ev.transition, ev.stamp);
+  if (ev.transition == nullptr) return;
+  // The store outlives this call (the caller's snapshot holds it); the
+  // instances the rule names may not once its group is removed: the gate
+  // is checked before anything else.
+  RuleStore& store = rule_->store();
+  if (!store.removable) {
+    rule_->onSourceEvent(index_, *ev.transition, ev.stamp);
+    return;
+  }
+  if (!store.gate.enter()) return;  // disarmed by removeGroup
+  GateEntry entered{store.gate};
+  rule_->onSourceEvent(index_, *ev.transition, ev.stamp);
 }
 
 void RuleState::onSourceEvent(size_t index, const StatusTransition& tr, Time t) {
@@ -281,11 +330,18 @@ void RuleState::fire(Time t) {
   switch (action_) {
     case RuleAction::Activate:
       if (delay_.count() > 0) {
-        rt_.timers().at(t + delay_, [this](Time deadline) {
-          if (cancelled()) return;  // the group was stopped during the delay
-          Time now = std::max(deadline, rt_.clock().now());
-          for (BehaviourInstance* target : targets()) target->activate(now);
-        });
+        store_.rt.timers().at(
+            t + delay_,
+            [this](Time deadline) {
+              // removeGroup cancels the group's timers after closing the
+              // gate: until then a timer that is due checks it.
+              if (!store_.gate.enter()) return;
+              GateEntry entered{store_.gate};
+              if (cancelled()) return;  // the group was stopped during the delay
+              Time now = std::max(deadline, store_.rt.clock().now());
+              for (BehaviourInstance* target : targets()) target->activate(now);
+            },
+            store_.group);
       } else {
         for (BehaviourInstance* target : targets()) target->activate(t);
       }
@@ -307,7 +363,7 @@ void RuleState::fire(Time t) {
         std::string sources;
         for (const auto* src : this->sources()) sources += (sources.empty() ? "" : ",") + src->id();
         rec.values = {{"sources", Value(sources)}, {"target_state", Value(stateName(s.state()))}};
-        rt_.raise(std::move(rec), "sstar/temporal");
+        store_.rt.raise(std::move(rec), "sstar/temporal");
       }
       break;
   }
@@ -321,23 +377,38 @@ Runtime::Runtime(NetworkOptions options) : options_(std::move(options)) {
   exceptions_ = std::make_shared<ExceptionQueue>("sstar/exceptions", options_.exception_capacity);
   exceptions_->setObserver([this](const ExceptionRecord& rec) { traceException(rec); });
   reps_.insert(exceptions_);
+  auto own = std::make_unique<Group>(*this, 0);
+  group0_ = own.get();
+  groups_.emplace(0, std::move(own));
   executor_ = std::make_unique<Executor>(options_.workers, idle_, internal_errors_);
   timers_ = std::make_unique<TimerService>(*clock_, idle_, internal_errors_);
 }
 
 Runtime::~Runtime() {
   // 1. No more triggers from representations that outlive the network.
-  daemon_gate_->close();
+  for (auto& entry : groups_) entry.second->daemons->close();
   // 2. Stop the timer thread, then the workers (a timer callback may still
   //    submit; a finishing task may still add a timer: both are no-ops once
   //    stopped, and both objects stay alive until every thread has joined).
   timers_->shutdown();
   executor_->shutdown();
-  // Detach the daemons from representations that may outlive the network,
-  // one pass per representation (removing them one by one would cost
+  // Detach the daemons from representations that may outlive the network.
+  std::vector<BehaviourInstance*> all;
+  for (auto& entry : groups_) {
+    const auto& items = entry.second->instances.items();
+    all.insert(all.end(), items.begin(), items.end());
+  }
+  detachDaemons(all);
+  // 3. The instances (before reps_ and the tables).
+  groups_.clear();
+  group0_ = nullptr;
+}
+
+void Runtime::detachDaemons(const std::vector<BehaviourInstance*>& instances) {
+  // One pass per representation (removing them one by one would cost
   // O(watchers) each).
   std::map<Representation*, std::unordered_set<const Watcher*>> daemons;
-  for (BehaviourInstance* inst : instances_.items()) {
+  for (BehaviourInstance* inst : instances) {
     for (size_t i = 0, d = 0; i < inst->manifest_.inputs.size() && d < inst->daemons_.size(); ++i) {
       if (inst->manifest_.inputs[i].trigger)
         daemons[inst->inputs_[i].rep.get()].insert(inst->daemons_[d++].get());
@@ -423,16 +494,22 @@ void Network::addRepresentation(std::shared_ptr<Representation> rep) {
     throw ConfigError("representation '" + rep->name() + "' already exists in the network");
 }
 
-void Network::reserve(size_t instances, size_t rules) {
+void Network::reserve(size_t instances, size_t rules) { reserve(instances, rules, 0); }
+
+void Network::reserve(size_t instances, size_t rules, GroupId group) {
+  std::shared_ptr<detail::RuleStore> store;
   {
     std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
+    detail::Group* g = rt_->groupLocked(group);
+    if (g == nullptr) throw ConfigError("reserve: no group " + std::to_string(group));
     rt_->by_id_.reserve(rt_->by_id_.size() + instances);
-    rt_->instances_.reserve(rt_->instances_.size() + instances);
+    g->instances.reserve(g->instances.size() + instances);
     // Most instances of a compiled mission bind a number of their own.
     rt_->reps_.reserve(rt_->reps_.size() + instances);
+    store = g->rules;
   }
-  std::lock_guard<std::mutex> lock(rt_->rules_->lock);
-  rt_->rules_->rules.reserve(rt_->rules_->rules.size() + rules);
+  std::lock_guard<std::mutex> lock(store->lock);
+  store->rules.reserve(store->rules.size() + rules);
 }
 
 std::shared_ptr<SimpleRepresentation> Network::addNumber(std::string name, double value) {
@@ -462,6 +539,20 @@ std::vector<std::shared_ptr<Representation>> Network::representations() const {
 }
 
 namespace {
+[[noreturn]] __attribute__((noinline, cold)) void foreignInstance(const TemporalRule& rule,
+                                                                  int what) {
+  static const char* const kWhat[] = {"a source", "a target", "an unless_activated instance"};
+  throw ConfigError("temporal rule '" + rule.description + "': " + kWhat[what] +
+                    " is not in this network");
+}
+
+[[noreturn]] __attribute__((noinline, cold)) void mixedGroups(const TemporalRule& rule, GroupId a,
+                                                              GroupId b) {
+  throw ConfigError("temporal rule '" + rule.description + "': its instances are in groups " +
+                    std::to_string(a) + " and " + std::to_string(b) +
+                    " (a rule's instances must be in one group, or in it and group 0)");
+}
+
 std::string joinNames(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -546,8 +637,8 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
       inputs[slot] = **arg;
     } else if (number || (!inputs[slot].rep && p.default_number)) {
       // Added to the network only once every check has passed.
-      auto rep = std::make_shared<SimpleRepresentation>(joined(id, ".", p.name),
-                                                        number ? *number : *p.default_number);
+      auto rep = std::make_shared<OwnNumber>(joined(id, ".", p.name),
+                                             number ? *number : *p.default_number);
       numbers.push_back(rep);
       inputs[slot] = Binding{rep, ""};
     }
@@ -594,10 +685,15 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
     throw ConfigError(where() + ": the period must be positive and at most 1e6 s");
   }
   const uint64_t id_hash = by_id_.hash(id);  // for this lookup and the insert below
+  auto no_group = [&] {
+    throw ConfigError(where() + ": no group " + std::to_string(cfg.group) +
+                      " (unknown, or removed or being removed)");
+  };
   {
     std::shared_lock<std::shared_mutex> lock(structure_lock_);
     if (by_id_.find(id, id_hash) != nullptr)
       throw ConfigError("an instance with id '" + id + "' already exists");
+    if (groupLocked(cfg.group) == nullptr) no_group();
   }
 
   // Declared before the structure lock: a pure behaviour (user code) is
@@ -605,18 +701,21 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
   std::unique_ptr<PureBehaviour> pure = entry->factory(cfg);
   if (!pure) throw ConfigError(where() + ": the behaviour's factory returned nothing");
   std::unique_lock<std::shared_mutex> lock(structure_lock_);
+  Group* group = groupLocked(cfg.group);
+  if (group == nullptr) no_group();
+  if (group->removable) recent_group_ = group;
   // The id (and, from a movable config, the label and incompatible lists)
   // moves into the instance (the factory has seen them): from here on it is
   // inst->id().
   BehaviourInstance* inst =
-      instances_.emplace(0, *this, m, takeOrCopy(movable, &InstanceConfig::id, cfg),
-                         std::move(inputs), std::move(outputs), cfg, movable);
+      group->instances.emplace(0, *this, *group, m, takeOrCopy(movable, &InstanceConfig::id, cfg),
+                               std::move(inputs), std::move(outputs), cfg, movable);
   inst->pure_ = std::move(pure);
   // Taken out again, with everything inserted for it, if a later insert
   // fails: nothing of the instance stays when it throws.
   auto fail = [&](std::string message) {
     pure = std::move(inst->pure_);
-    instances_.destroyLast(inst, 0);
+    group->instances.destroyLast(inst, 0);
     throw ConfigError(message);
   };
   // Keyed by the instance's own id.
@@ -629,9 +728,15 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
     fail("instance '" + inst->id() + "' of " + behaviour + ": representation '" +
          numbers[k]->name() + "' already exists");
   }
-  auto known = by_manifest_.find(&m);
-  if (known == by_manifest_.end()) known = by_manifest_.emplace(&m, &by_type_[behaviour]).first;
-  known->second->push_back(inst);
+  std::vector<BehaviourInstance*>* list = recent_manifest_ == &m ? recent_list_ : nullptr;
+  if (list == nullptr) {
+    auto known = by_manifest_.find(&m);
+    if (known == by_manifest_.end()) known = by_manifest_.emplace(&m, &by_type_[behaviour]).first;
+    list = known->second;
+    recent_manifest_ = &m;
+    recent_list_ = list;
+  }
+  list->push_back(inst);
   lock.unlock();
   inst->attachDaemons();
   return *inst;
@@ -647,7 +752,16 @@ BehaviourInstance* Network::instance(const std::string& id) const {
 
 std::vector<BehaviourInstance*> Network::instances() const {
   std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
-  return rt_->instances_.items();
+  if (rt_->groups_.size() == 1) return rt_->group0_->instances.items();
+  size_t n = 0;
+  for (const auto& entry : rt_->groups_) n += entry.second->instances.size();
+  std::vector<BehaviourInstance*> out;
+  out.reserve(n);
+  for (const auto& entry : rt_->groups_) {
+    const auto& items = entry.second->instances.items();
+    out.insert(out.end(), items.begin(), items.end());
+  }
+  return out;
 }
 
 std::vector<BehaviourInstance*> Network::instancesOf(const std::string& behaviour) const {
@@ -671,44 +785,213 @@ void Network::addRule(const TemporalRule& rule) {
       rule.unless_activated.size() > kMaxPart || rule.description.size() > kMaxPart) {
     throw ConfigError("temporal rule: too many instances or too long a description");
   }
-  {
-    // An instance belongs to the network whose runtime made it; instances
-    // are never removed, so that is the same as finding it under its id (and
-    // needs no lock: an instance's runtime never changes).
-    auto mine = [&](BehaviourInstance* i) { return i != nullptr && &i->rt_ == rt_.get(); };
-    for (auto* s : rule.sources) {
-      if (!mine(s))
-        throw ConfigError("temporal rule '" + rule.description +
-                          "': a source is not in this network");
+  // The rule's group: the one group other than 0 its instances are in, if
+  // any (a rule of group 0 only touches group 0). An instance belongs to
+  // the network whose runtime made it (no lock needed: an instance's
+  // runtime and group never change; the caller keeps the instances alive,
+  // a removed group's are gone). The checks stay small: the messages are
+  // made out of line.
+  detail::Group* group = nullptr;
+  const detail::Runtime* const rt = rt_.get();
+  auto note = [&](BehaviourInstance* i, int what) {
+    if (i == nullptr || &i->rt_ != rt) foreignInstance(rule, what);
+    detail::Group* g = i->group_;
+    if (g->removable && g != group) {
+      if (group != nullptr) mixedGroups(rule, group->id, g->id);
+      group = g;
     }
-    for (auto* t : rule.targets) {
-      if (!mine(t))
-        throw ConfigError("temporal rule '" + rule.description +
-                          "': a target is not in this network");
-    }
-    for (auto* u : rule.unless_activated) {
-      if (!mine(u))
-        throw ConfigError("temporal rule '" + rule.description +
-                          "': an unless_activated instance is not in this network");
-    }
-  }
-  detail::RuleStore& store = *rt_->rules_;
+  };
+  for (auto* s : rule.sources) note(s, 0);
+  for (auto* t : rule.targets) note(t, 1);
+  for (auto* u : rule.unless_activated) note(u, 2);
+  if (group == nullptr) group = rt_->group0_;
+  if (group->removing.load())
+    throw ConfigError("temporal rule '" + rule.description + "': its group " +
+                      std::to_string(group->id) + " is being removed");
+  const std::shared_ptr<detail::RuleStore>& store = group->rules;
   detail::RuleState* state;
   {
-    std::lock_guard<std::mutex> lock(store.lock);
-    state = store.rules.emplace(detail::RuleState::extraBytes(rule), *rt_, rule);
+    std::lock_guard<std::mutex> lock(store->lock);
+    state = store->rules.emplace(detail::RuleState::extraBytes(rule), *store, rule);
   }
   for (size_t i = 0; i < rule.sources.size(); ++i) {
     // Shares the store's ownership: no allocation per watcher.
-    rule.sources[i]->status_.addWatcher(std::shared_ptr<Watcher>(rt_->rules_, &state->watcher(i)));
+    rule.sources[i]->status_.addWatcher(std::shared_ptr<Watcher>(store, &state->watcher(i)));
   }
+}
+
+GroupId Network::addGroup() {
+  std::unique_lock<std::shared_mutex> lock(rt_->structure_lock_);
+  if (rt_->next_group_ == 0) throw ConfigError("addGroup: no group ids left");
+  const GroupId id = rt_->next_group_;
+  auto group = std::make_unique<detail::Group>(*rt_, id);
+  rt_->groups_.emplace(id, std::move(group));
+  ++rt_->next_group_;
+  return id;
+}
+
+size_t Network::groupSize(GroupId group) const {
+  std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
+  auto it = rt_->groups_.find(group);
+  return it == rt_->groups_.end() ? 0 : it->second->instances.size();
+}
+
+void Network::removeGroup(GroupId id) {
+  detail::Runtime& rt = *rt_;
+  detail::Group* g = nullptr;
+  {
+    std::unique_lock<std::shared_mutex> lock(rt.structure_lock_);
+    if (id == 0)
+      throw ConfigError("removeGroup: group 0 is the network's own and is never removed");
+    g = rt.groupLocked(id);
+    if (g == nullptr)
+      throw ConfigError("removeGroup: no group " + std::to_string(id) +
+                        " (unknown, or removed or being removed)");
+    g->removing.store(true);
+  }
+  // 1. Disarm the rules: waits for a watcher call or due delayed activation
+  //    in progress; none acts afterwards, not even on the transitions below.
+  g->rules->gate.close();
+  // 2. Its timers (periodic wakes, delayed activations): dropped, the one
+  //    firing waited for, new ones refused until the end.
+  rt.timers().cancel(id);
+  // 3. Its daemons (and Network::start) no longer reach it.
+  g->daemons->close();
+  // 4. Nothing of it is activated or re-armed from here on, sends
+  //    inhibitions or starts a cycle.
+  g->closing.store(true, std::memory_order_seq_cst);
+  std::vector<BehaviourInstance*> members;
+  {
+    std::shared_lock<std::shared_mutex> lock(rt.structure_lock_);
+    members = g->instances.items();
+  }
+  // 5. End what is active or running, as Network::stop does (traced, and
+  //    told to the status watchers; the ends release the inhibitions held
+  //    on other groups' instances, and queue the onEnd calls).
+  Time now = clock().now();
+  for (BehaviourInstance* inst : members) inst->end(now, BehaviourState::Succeeded, true);
+  // 6. Out of the tables: ids, per-type lists, the numbers made for them,
+  //    the group list. The objects stay until the end.
+  std::unique_ptr<detail::Group> dying;
+  std::vector<std::shared_ptr<Representation>> numbers;  // released after the lock
+  {
+    std::unique_lock<std::shared_mutex> lock(rt.structure_lock_);
+    std::vector<std::vector<BehaviourInstance*>*> lists;
+    for (BehaviourInstance* inst : members) {
+      rt.by_id_.erase(inst->id());
+      for (const Binding& b : inst->inputs_) {
+        if (!b.rep || typeid(*b.rep) != typeid(detail::OwnNumber)) continue;
+        const std::string& name = b.rep->name();
+        // Its own ("<id>.<param>"), not another instance's bound to a slot.
+        if (name.size() <= inst->id().size() || name.compare(0, inst->id().size(), inst->id()) != 0 ||
+            name[inst->id().size()] != '.')
+          continue;
+        const std::shared_ptr<Representation>* r = rt.reps_.find(name);
+        if (r == nullptr || r->get() != b.rep.get()) continue;
+        numbers.push_back(*r);
+        rt.reps_.erase(name);
+      }
+      auto known = rt.by_manifest_.find(&inst->manifest_);
+      if (known != rt.by_manifest_.end() &&
+          (lists.empty() || lists.back() != known->second))
+        lists.push_back(known->second);
+    }
+    std::sort(lists.begin(), lists.end());
+    lists.erase(std::unique(lists.begin(), lists.end()), lists.end());
+    for (auto* list : lists) {
+      list->erase(std::remove_if(list->begin(), list->end(),
+                                 [g](const BehaviourInstance* i) { return i->group_ == g; }),
+                  list->end());
+    }
+    auto it = rt.groups_.find(id);
+    dying = std::move(it->second);
+    rt.groups_.erase(it);
+    if (rt.recent_group_ == g) rt.recent_group_ = nullptr;
+  }
+  // 7. Inhibitions: what its instances still hold is released (those on
+  //    its own instances dropped); what others hold on its instances is
+  //    dropped from their lists. Sends that resolved its instances before
+  //    step 6 finished under the inhibition lock; later ones do not find them.
+  {
+    detail::DispatchScope deliver_after_unlock;  // declared first: ends after the lock is released
+    std::lock_guard<std::mutex> guard(rt.inhibition_lock_);
+    for (BehaviourInstance* inst : members) {
+      for (const auto& h : inst->held_) {
+        if (h.first->group_ != g) h.first->changeInhibition(-1, now);
+      }
+      inst->held_.clear();
+      inst->held_.shrink_to_fit();
+    }
+    std::shared_lock<std::shared_mutex> lock(rt.structure_lock_);
+    for (const auto& entry : rt.groups_) {
+      for (BehaviourInstance* holder : entry.second->instances.items()) {
+        auto& held = holder->held_;
+        if (held.empty()) continue;
+        held.erase(std::remove_if(held.begin(), held.end(),
+                                  [g](const std::pair<BehaviourInstance*, uint32_t>& h) {
+                                    return h.first->group_ == g;
+                                  }),
+                   held.end());
+      }
+    }
+  }
+  // 8. Wait until none of its tasks is queued or running (the onEnd calls
+  //    queued above run; a cycle in progress finishes, its result ignored).
+  rt.idle_.wait([g] { return g->tasks.load(std::memory_order_seq_cst) == 0; });
+  // 9. Withdraw what it still contributes; detach its daemons from their
+  //    representations and its rules' watchers from other groups' sources.
+  for (BehaviourInstance* inst : members) inst->retractContributions(now);
+  detail::Runtime::detachDaemons(members);
+  {
+    std::map<Representation*, std::unordered_set<const Watcher*>> watchers;
+    for (detail::RuleState* rule : g->rules->rules.items()) {
+      auto sources = rule->sources();
+      for (size_t i = 0; i < sources.size; ++i) {
+        if (sources[i]->group_ != g) watchers[&sources[i]->status_].insert(&rule->watcher(i));
+      }
+    }
+    for (auto& entry : watchers) {
+      const auto& set = entry.second;
+      entry.first->removeWatchersIf([&set](const Watcher* w) { return set.count(w) != 0; });
+    }
+  }
+  // 10. Free it: instances (pure behaviours), daemons, numbers; its rule
+  //     store goes with the last status notification that may still hold it.
+  rt.timers().forget(id);
+  members.clear();
+  dying.reset();
+  numbers.clear();
 }
 
 void Network::start() {
   Time now = clock().now();
-  for (BehaviourInstance* inst : instances()) {
-    if (inst->reactive() && inst->status().lifecycle == BehaviourState::Dormant)
-      inst->activate(now);
+  // Each group's instances, with its gate entered: removeGroup waits for
+  // an arming in progress, and a group being removed is skipped.
+  std::vector<std::pair<detail::DaemonGate*, std::vector<BehaviourInstance*>>> groups;
+  struct Leave {
+    std::vector<std::pair<detail::DaemonGate*, std::vector<BehaviourInstance*>>>& groups;
+    size_t done = 0;
+    ~Leave() {
+      for (size_t i = done; i < groups.size(); ++i) groups[i].first->leave();
+    }
+  } leave{groups};
+  {
+    std::shared_lock<std::shared_mutex> lock(rt_->structure_lock_);
+    groups.reserve(rt_->groups_.size());
+    for (const auto& entry : rt_->groups_) {
+      detail::Group& g = *entry.second;
+      std::vector<BehaviourInstance*> items = g.instances.items();
+      if (!g.daemons->enter()) continue;
+      groups.emplace_back(g.daemons.get(), std::move(items));  // reserved: does not throw
+    }
+  }
+  for (auto& group : groups) {
+    for (BehaviourInstance* inst : group.second) {
+      if (inst->reactive() && inst->status().lifecycle == BehaviourState::Dormant)
+        inst->activate(now);
+    }
+    group.first->leave();
+    ++leave.done;
   }
 }
 

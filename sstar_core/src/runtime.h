@@ -10,11 +10,15 @@
 //  - Never two locks at once, except in this fixed order:
 //      inhibition_lock_ -> instances' status locks -> trace lock
 //      inhibition_lock_ -> structure_lock_ (shared, released before status
-//                          locks are taken)
+//                          locks are taken; also removeGroup's scan of the
+//                          holders' lists)
 //      status lock -> trace lock;  exception-queue lock -> trace lock
 //      ManualClock set lock -> timer-service lock (its change listener)
 //      idle-monitor lock -> executor counter (atomic) / timer-service lock
-//    The trace lock and the RuleStore's lock are leaves. Inhibition changes made under
+//    The trace lock, the RuleStore's lock and the timer-service lock are
+//    leaves (TimerService::cancel waits on the timer lock's condition
+//    variable, holding nothing else). removeGroup holds no lock while it
+//    waits (gates, timers, tasks). Inhibition changes made under
 //    inhibition_lock_ reach watchers only after it is released
 //    (DispatchScope), and a resumed instance sends its own inhibitions from
 //    its task, so the lock is never taken recursively.
@@ -360,7 +364,14 @@ class TimerService {
   ~TimerService();
   /// Joins the timer thread; at() does nothing afterwards. Idempotent.
   void shutdown();
-  void at(Time deadline, Callback cb);
+  /// A timer of group `group` (the instance's or rule's; see cancel).
+  void at(Time deadline, Callback cb, GroupId group = 0);
+  /// removeGroup: drops the group's timers (queued or due in the batch
+  /// being fired), waits until none of its callbacks runs, and refuses its
+  /// new timers until forget(group). Call with no lock held; not from a
+  /// timer callback.
+  void cancel(GroupId group);
+  void forget(GroupId group);
   /// True when no timer is due at `now` and none is being fired.
   bool quiet(Time now);
   std::optional<Time> nextDeadline();
@@ -369,18 +380,28 @@ class TimerService {
   struct Entry {
     Time deadline;
     uint64_t seq;
+    GroupId group;
     Callback cb;
     bool operator>(const Entry& o) const {
       return deadline != o.deadline ? deadline > o.deadline : seq > o.seq;
     }
   };
   void loop();
+  bool cancelledLocked(GroupId group) const {
+    return group != 0 && !cancelled_.empty() &&
+           std::find(cancelled_.begin(), cancelled_.end(), group) != cancelled_.end();
+  }
   Clock& clock_;
   IdleMonitor& idle_;
   std::atomic<uint64_t>& errors_;
   std::mutex lock_;
   std::condition_variable cv_;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
+  std::condition_variable done_cv_;     // a callback returned (for cancel)
+  std::vector<Entry> heap_;             // a min-heap (std::greater) by deadline, then seq
+  std::vector<Entry> batch_;            // the due entries being fired
+  std::vector<GroupId> cancelled_;      // groups being removed
+  int64_t running_ = -1;                // the group of the callback running, -1 = none
+  int cancelling_ = 0;                  // threads waiting in cancel()
   uint64_t seq_ = 0;
   int firing_ = 0;
   bool stop_ = false;
@@ -390,11 +411,27 @@ class TimerService {
 
 /// Closes a network's daemons before it is destroyed: representations may
 /// outlive the network and hold (snapshots of) its daemons.
+/// Also a group's "in use" gate (its daemons, Network::start) and a rule
+/// store's (its watchers and delayed activations): removeGroup closes them.
 struct DaemonGate {
   std::atomic<bool> open{true};
   std::atomic<int> in_flight{0};
-  /// Closes the gate and waits until no daemon call is in progress.
+  /// Counts a call in; false (and not counted) once the gate is closed.
+  bool enter() {
+    in_flight.fetch_add(1, std::memory_order_seq_cst);
+    if (open.load(std::memory_order_seq_cst)) return true;
+    in_flight.fetch_sub(1, std::memory_order_seq_cst);
+    return false;
+  }
+  void leave() { in_flight.fetch_sub(1, std::memory_order_seq_cst); }
+  /// Closes the gate and waits until no call is in progress.
   void close();
+};
+
+/// Leaves a gate entered with enter() at the end of the scope.
+struct GateEntry {
+  DaemonGate& gate;
+  ~GateEntry() { gate.leave(); }
 };
 
 /// An instance's trigger watcher on one input representation.
@@ -411,6 +448,7 @@ class Daemon final : public Watcher {
 };
 
 class RuleState;
+struct RuleStore;
 
 /// A rule's watcher on the status of one of its sources. It lives inside
 /// its RuleState; the source holds it through a shared_ptr that shares the
@@ -438,7 +476,7 @@ class RuleState {
   /// The bytes a RuleState for `rule` needs after itself.
   static size_t extraBytes(const TemporalRule& rule);
   /// Copies `rule` into the extraBytes(rule) bytes that follow it.
-  RuleState(Runtime& rt, const TemporalRule& rule);
+  RuleState(RuleStore& store, const TemporalRule& rule);
   ~RuleState();
   RuleState(const RuleState&) = delete;
   RuleState& operator=(const RuleState&) = delete;
@@ -446,6 +484,7 @@ class RuleState {
   Span<BehaviourInstance* const> sources() const { return {sourcesAt(), n_sources_}; }
   /// The watcher on source i (its address does not change).
   RuleWatcher& watcher(size_t i) { return watchers()[i]; }
+  RuleStore& store() const { return store_; }
 
  private:
   void fire(Time t);
@@ -467,7 +506,7 @@ class RuleState {
             n_description_};
   }
 
-  Runtime& rt_;
+  RuleStore& store_;  // its group's; the runtime is store_.rt
   const Duration delay_;
   std::mutex lock_;
   uint32_t count_ = 0;  // guarded by lock_: sources seen since the rule last fired
@@ -477,12 +516,53 @@ class RuleState {
   const RuleGuard guard_;
 };
 
-/// A network's rule states. The status watchers of the rules hold the store
+/// A group's rule states. The status watchers of the rules hold the store
 /// (their shared_ptrs alias one shared_ptr to it), so every state lives as
-/// long as a status representation may notify it, and all go together.
+/// long as a status representation, or a notification in flight, may
+/// notify it, and all go together: when the group is removed, or with the
+/// last such notification after that.
 struct RuleStore {
+  RuleStore(Runtime& runtime, GroupId id) : rt(runtime), group(id), removable(id != 0) {}
+  Runtime& rt;
+  const GroupId group;
+  const bool removable;  // not group 0: watcher calls go through the gate
+  /// Closed by removeGroup first: no rule of the group acts afterwards
+  /// (watcher calls and delayed activations check it; group 0's watchers,
+  /// never disarmed, skip it).
+  DaemonGate gate;
   std::mutex lock;  // serialises adding to `rules` (a leaf lock)
   Pool<RuleState> rules;
+};
+
+/// A group of instances and rules (Network::addGroup), in memory of its own:
+/// removeGroup frees it. Group 0 is the network's.
+struct Group {
+  Group(Runtime& rt, GroupId group)
+      : id(group), removable(group != 0), rules(std::make_shared<RuleStore>(rt, group)) {}
+  const GroupId id;
+  const bool removable;
+  /// Set by removeGroup once its rules, timers and daemons are closed:
+  /// nothing of the group is activated or re-armed, sends inhibitions or
+  /// runs a cycle (a pending onEnd still runs).
+  std::atomic<bool> closing{false};
+  /// removeGroup has begun (addInstance, addRule and removeGroup refuse it).
+  std::atomic<bool> removing{false};
+  /// Removable groups: instances queued or running (each counted from the
+  /// request that queued it to the end of its run; removeGroup waits for 0).
+  std::atomic<int64_t> tasks{0};
+  /// The group's instances, in order of creation (guarded by structure_lock_).
+  Pool<BehaviourInstance> instances;
+  /// Its daemons' gate, also held by Network::start while it arms the group.
+  std::shared_ptr<DaemonGate> daemons = std::make_shared<DaemonGate>();
+  std::shared_ptr<RuleStore> rules;
+};
+
+/// A number representation the network made for an instance ("<id>.<param>",
+/// Runtime::addInstance), told apart from the user's by its type: removeGroup
+/// takes it out of the table, and leaves those added by addRepresentation.
+class OwnNumber final : public SimpleRepresentation {
+ public:
+  using SimpleRepresentation::SimpleRepresentation;
 };
 
 /// Everything a network's instances share.
@@ -536,16 +616,38 @@ class Runtime {
     std::string_view operator()(const BehaviourInstance* i) const;
   };
   NameTable<std::shared_ptr<Representation>, RepName> reps_;
-  // In order of creation, in memory of the network's own (see Arena);
-  // destroyed after the tables below and before reps_.
-  Pool<BehaviourInstance> instances_;
+  // The groups by id; each keeps its instances in order of creation, in
+  // memory of its own (see Arena). Destroyed explicitly by ~Runtime, before
+  // reps_.
+  std::map<GroupId, std::unique_ptr<Group>> groups_;
+  Group* group0_ = nullptr;  // groups_[0]
+  // The group addInstance used last (written under the exclusive lock):
+  // a compiled mission adds its million instances to one group.
+  Group* recent_group_ = nullptr;
+  GroupId next_group_ = 1;
+  /// The group `id` unless it is unknown or being removed (structure_lock_ held).
+  Group* groupLocked(GroupId id) const {
+    if (id == 0) return group0_;
+    Group* g = recent_group_;
+    if (g == nullptr || g->id != id) {
+      auto it = groups_.find(id);
+      if (it == groups_.end()) return nullptr;
+      g = it->second.get();
+    }
+    return g->removing.load(std::memory_order_relaxed) ? nullptr : g;
+  }
+  /// Removes the instances' daemons from their input representations, one
+  /// pass per representation, and forgets them.
+  static void detachDaemons(const std::vector<BehaviourInstance*>& instances);
   NameTable<BehaviourInstance*, InstanceId> by_id_;
   std::map<std::string, std::vector<BehaviourInstance*>, std::less<>> by_type_;
   // by_type_'s list of each behaviour type instantiated so far, by manifest
   // (registry entries are never removed): no string compares per instance.
   std::unordered_map<const BehaviourManifest*, std::vector<BehaviourInstance*>*> by_manifest_;
+  // The last entry used (lists are never erased): runs of one type skip the lookup.
+  const BehaviourManifest* recent_manifest_ = nullptr;
+  std::vector<BehaviourInstance*>* recent_list_ = nullptr;
   std::map<std::string, uint64_t, std::less<>> type_counter_;
-  std::shared_ptr<RuleStore> rules_ = std::make_shared<RuleStore>();
 
   // Serialises sending and releasing inhibitions network-wide (taken before
   // status locks and the shared structure lock; never while a status lock is held).
@@ -556,7 +658,6 @@ class Runtime {
   std::atomic<uint64_t> cycles_{0};
   /// Exceptions that escaped a task, a timer callback or a trace sink (bad_alloc, ...).
   std::atomic<uint64_t> internal_errors_{0};
-  std::shared_ptr<DaemonGate> daemon_gate_ = std::make_shared<DaemonGate>();
 
   // Stopped explicitly by ~Runtime (timers first: they submit to the
   // executor) before the instances go.

@@ -3,7 +3,8 @@
 // representation, inhibition counter and incompatible-behaviour list.
 //
 // Instances are created by Network::addInstance and live as long as the
-// network. Control (activate, stop, inhibit) goes through the Network.
+// network, or their group (Network::removeGroup). Control (activate, stop,
+// inhibit) goes through the Network.
 #pragma once
 
 #include <atomic>
@@ -20,10 +21,16 @@
 
 namespace sstar {
 
+/// A set of instances and rules that is removed together (the executive's
+/// missions; see Network::addGroup). Group 0 is the network's own and is
+/// never removed. Ids are never reused.
+using GroupId = uint32_t;
+
 namespace detail {
 class Runtime;
 class Daemon;
 class RuleState;
+struct Group;
 template <class T>
 class Pool;
 struct Task {
@@ -66,6 +73,9 @@ struct InstanceConfig {
   PredicatePtr predicate;
   /// Free text carried to the pure behaviour (e.g. the while block's name).
   std::string label;
+  /// The group the instance belongs to (Network::addGroup); 0 = the
+  /// network's own, which is never removed.
+  GroupId group = 0;
 };
 
 class BehaviourInstance final : private detail::Task {
@@ -93,6 +103,9 @@ class BehaviourInstance final : private detail::Task {
   /// Ids of the instances this one inhibits now, sorted (empty unless executing).
   std::vector<std::string> holding() const;
 
+  /// The group it belongs to (InstanceConfig::group).
+  GroupId group() const;
+
  private:
   friend class Network;
   friend class detail::Runtime;
@@ -103,7 +116,8 @@ class BehaviourInstance final : private detail::Task {
 
   /// Takes the label and incompatible lists from `*movable` (which is `&cfg`)
   /// when it is non-null, else copies them from `cfg`. The network sets pure_.
-  BehaviourInstance(detail::Runtime& rt, const BehaviourManifest& manifest, std::string id,
+  BehaviourInstance(detail::Runtime& rt, detail::Group& group, const BehaviourManifest& manifest,
+                    std::string id,
                     std::vector<Binding> inputs, std::vector<Binding> outputs,
                     const InstanceConfig& cfg, InstanceConfig* movable);
 
@@ -129,6 +143,7 @@ class BehaviourInstance final : private detail::Task {
   bool transition(Time t, F&& change);
 
   detail::Runtime& rt_;
+  detail::Group* const group_;  // its group's state (lives as long as the instance)
   const BehaviourManifest& manifest_;
   const std::string id_;
   std::string label_;
@@ -175,9 +190,10 @@ class BehaviourInstance final : private detail::Task {
   std::atomic<uint8_t> quick_{0};        // mirror of the reported state for daemons
   std::atomic<uint8_t> pending_end_{0};  // EndReason + 1 of an end whose hook has not run
 
-  // Touched only inside the serialised task.
+  // Touched only inside the serialised task (and by removeGroup once the
+  // group's tasks are over).
+  bool activation_pending_ = false;  // next to the atomics above: no padding of its own
   std::vector<Fusing*> contributed_;
-  bool activation_pending_ = false;
   void retractContributions(Time t);
 };
 

@@ -7,11 +7,12 @@
 // Timers exist only for delayed activations and periodic instances.
 //
 // Thread safety: every public method may be called from any thread once the
-// network is constructed, except waitIdle/runUntil, which must not be called
-// from a pure behaviour, a watcher or a timer callback (they would wait for
-// themselves). Building (addRepresentation, addInstance, addRule) may
-// continue while it runs. Nothing may call into a network while it is being
-// destroyed; representations may outlive it.
+// network is constructed, except waitIdle/runUntil/removeGroup, which must
+// not be called from a pure behaviour, a watcher or a timer callback (they
+// would wait for themselves). Building (addRepresentation, addInstance,
+// addRule, addGroup) and removing groups may continue while it runs.
+// Nothing may call into a network while it is being destroyed;
+// representations may outlive it.
 #pragma once
 
 #include <atomic>
@@ -117,6 +118,32 @@ class Network {
   /// representation per instance): a hint for building a big network (a
   /// compiled mission), which then grows its tables once.
   void reserve(size_t instances, size_t rules);
+  /// The same for a group's own storage (its instances and rules).
+  void reserve(size_t instances, size_t rules, GroupId group);
+
+  // --- groups (removing a mission) ------------------------------------------
+  /// A new, empty group of instances and rules that removeGroup removes
+  /// together (a mission). Ids start at 1 and are never reused; group 0 is
+  /// the network's own. An instance joins a group through
+  /// InstanceConfig::group; a rule belongs to the group of its instances:
+  /// its sources, targets and unless_activated must all be in one group g,
+  /// or in g and group 0 (the rule then belongs to g), else addRule throws.
+  GroupId addGroup();
+  /// Removes a group while the network runs (docs/runtime.md, "Groups and
+  /// removing a mission"): disarms its rules, stops its active and running
+  /// instances (traced as Network::stop), releases the inhibitions they hold
+  /// and drops those held on them, retracts their fusing contributions,
+  /// detaches their daemons and rule watchers, waits until none of its
+  /// cycles, daemon or rule calls or timers is in flight, takes its ids,
+  /// instances and number representations out of the tables, and frees
+  /// them. Pointers to its instances dangle afterwards. Throws ConfigError
+  /// for group 0 or an unknown or removed group. Must not be called from a
+  /// pure behaviour, a watcher or a timer callback (it waits for them), nor
+  /// concurrently with calls that name the group's instances (activate,
+  /// stop, addRule with them, addInstance into the group).
+  void removeGroup(GroupId group);
+  /// Instances in the group (0 for an unknown or removed group).
+  size_t groupSize(GroupId group) const;
 
   // --- control (thread-safe) ----------------------------------------------
   /// Arms every reactive instance that is dormant.
