@@ -144,7 +144,9 @@ struct Element {
   Name use;                                     ///< Use (one word)
   List<ElementPtr> items;                       ///< lists: members; Binary: {lhs, rhs}
   Span connector_span;                          ///< Binary
-  std::optional<Number> delay;                  ///< Binary StartsAfter: the optional time
+  /// Binary StartsAfter: the optional time (in the arena; a pointer, not an
+  /// optional, as most elements have none and there are millions of them).
+  const Number* delay = nullptr;
   PhaseDef* phase = nullptr;                    ///< Phase
   WhileDef* while_block = nullptr;              ///< While
   Span open, close;                             ///< lists: the brackets

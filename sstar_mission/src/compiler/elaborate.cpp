@@ -18,6 +18,7 @@
 #include <initializer_list>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <new>
 #include <set>
 #include <stdexcept>
@@ -59,15 +60,26 @@ struct Def {
   const ast::Sequence& body() const { return phase ? phase->body : while_block->body; }
 };
 
-/// A call resolved once; every inlined copy of it shares what is here. Its
-/// strings are in the graph's text, copied once per call (a few bytes:
-/// cheaper than looking them up to share them between calls).
-struct ResolvedCall {
+/// What every call of one behaviour shares, made the first time it is
+/// found: its names in the graph's text (kept once per behaviour, not once
+/// per call) and what its nodes copy from the manifest.
+struct Known {
   const sstar::BehaviourManifest* manifest = nullptr;
-  ir::ArgumentList arguments;  ///< a view of the graph's copy
-  std::string_view name;       ///< the manifest name
-  std::string_view written;    ///< the name as written
-  bool done = false;           ///< resolved (once, even if it failed)
+  std::string_view name;  ///< the manifest name
+  /// Per manifest parameter: its name and the input slot it binds.
+  std::vector<std::pair<std::string_view, std::string_view>> params;
+  std::optional<double> duration_estimate;  ///< seconds
+  bool prohibited = false;  ///< some ensure clause prohibits it (set in pass 1)
+};
+
+/// A call resolved once; every inlined copy of it shares what is here (a
+/// million calls are a million of these: kept small).
+struct ResolvedCall {
+  const Known* known = nullptr;          ///< null if the call has errors
+  const ir::Argument* arguments = nullptr;  ///< one per parameter, in the graph
+  std::string_view written;              ///< the name as written, in the graph's text
+  bool done = false;                     ///< resolved (once, even if it failed)
+  const sstar::BehaviourManifest* manifest() const { return known ? known->manifest : nullptr; }
 };
 
 struct ResolvedEnsure {
@@ -443,7 +455,25 @@ class Elaborator {
     return std::to_string(n);
   }
 
-  const sstar::BehaviourManifest* findBehaviour(const ast::Name& name, Span where) {
+  /// What is shared by the calls of `m`, made on first use.
+  Known& known(const sstar::BehaviourManifest* m) {
+    std::unique_ptr<Known>& k = known_[m];
+    if (!k) {
+      k = std::make_unique<Known>();
+      k->manifest = m;
+      k->name = graph_.keep(m->name);
+      k->params.reserve(m->params.size());
+      for (const sstar::ParamSpec& p : m->params) {
+        const std::string_view param = graph_.keep(p.name);
+        k->params.emplace_back(param, p.slot == p.name ? param : graph_.keep(p.slot));
+      }
+      if (m->duration_estimate) k->duration_estimate = toSeconds(*m->duration_estimate);
+    }
+    return *k;
+  }
+
+  /// The behaviour `name` calls (reported if unknown), or null.
+  Known* findKnown(const ast::Name& name, Span where) {
     // A mission names few behaviours many times: one-word names found once
     // are remembered (by their text, which decides the lookup).
     const bool one = name.words.size() == 1;
@@ -453,8 +483,9 @@ class Elaborator {
     }
     const sstar::BehaviourManifest* m = catalog_.findBehaviour(name.text());
     if (m) {
-      if (one) found_.emplace(name.words.front(), m);
-      return m;
+      Known* k = &known(m);
+      if (one) found_.emplace(name.words.front(), k);
+      return k;
     }
     Diagnostic& diag = diags_.error(where, "unknown behaviour '" + name.text() + "'");
     std::vector<std::string> keys;
@@ -497,12 +528,13 @@ class Elaborator {
     if (r.done) return r;
     r.done = true;
     ++resolved_calls_;
-    const sstar::BehaviourManifest* m = findBehaviour(c.name, c.name.span);
-    if (!m) return r;
+    const Known* kn = findKnown(c.name, c.name.span);
+    if (!kn) return r;
+    const sstar::BehaviourManifest* m = kn->manifest;
     // Made in place in the graph (one per parameter); if the call turns out
     // wrong they stay unused there, and the graph is dropped anyway.
     ir::Argument* args = nullptr;
-    ir::ArgumentList list = graph_.newArguments(m->params.size(), args);
+    graph_.newArguments(m->params.size(), args);
     auto who = [&] { return "'" + m->name + "'"; };  // for messages only
     bool ok = true;
     if (c.args.size() > m->params.size()) {
@@ -516,8 +548,8 @@ class Elaborator {
     for (size_t k = 0; k < m->params.size(); ++k) {
       const sstar::ParamSpec& p = m->params[k];
       ir::Argument& a = args[k];
-      a.param = graph_.keep(p.name);
-      a.slot = p.slot == p.name ? a.param : graph_.keep(p.slot);
+      a.param = kn->params[k].first;
+      a.slot = kn->params[k].second;
       const ast::Arg* arg = k < c.args.size() ? &c.args[k] : nullptr;
       if (arg == nullptr || arg->kind == ast::Arg::Kind::Empty) {
         a.kind = ir::Argument::Kind::Default;
@@ -538,11 +570,10 @@ class Elaborator {
       if (!resolveArgument(*m, p, *arg, a)) ok = false;
     }
     if (ok) {
-      r.manifest = m;
-      r.arguments = list;
-      r.name = graph_.keep(m->name);
+      r.known = kn;
+      r.arguments = args;
       if (c.name.words.size() == 1) {
-        r.written = c.name.words.front() == r.name ? r.name : graph_.keep(c.name.words.front());
+        r.written = c.name.words.front() == kn->name ? kn->name : graph_.keep(c.name.words.front());
       } else {
         r.written = graph_.keep(c.name.text());  // the words joined
       }
@@ -686,8 +717,9 @@ class Elaborator {
     uint64_t nodes = 0;
     for (const auto& b : c.behaviours) {
       if (b.prohibited) {
-        const auto* m = findBehaviour(b.call.name, b.call.name.span);
-        if (!m) continue;
+        Known* kn = findKnown(b.call.name, b.call.name.span);
+        if (!kn) continue;
+        const sstar::BehaviourManifest* m = kn->manifest;
         if (!b.call.args.empty()) {
           diags_.warning(b.call.span, "arguments of a prohibited behaviour are ignored: every "
                                       "instance of '" +
@@ -700,20 +732,21 @@ class Elaborator {
         prohibited.emplace(m->name, &b);
         r.clause.prohibited.push_back(
             {m->name, std::string(diags_.source().slice(b.span)), b.span});
-        prohibited_.insert(m);
+        kn->prohibited = true;
         continue;
       }
       const ResolvedCall& rc = resolveCall(b.call);
-      if (!rc.manifest) continue;
-      if (rc.manifest->termination == sstar::Termination::Terminating) {
-        diags_.warning(b.call.span, "'" + rc.manifest->name +
+      const sstar::BehaviourManifest* rm = rc.manifest();
+      if (!rm) continue;
+      if (rm->termination == sstar::Termination::Terminating) {
+        diags_.warning(b.call.span, "'" + rm->name +
                                         "' ends by itself, but an ensure behaviour must run for "
                                         "the whole block: its end is a temporal violation");
       }
-      if (auto it = prohibited.find(rc.manifest->name); it != prohibited.end()) {
+      if (auto it = prohibited.find(rm->name); it != prohibited.end()) {
         bothRequiredAndProhibited(w, b, *it->second);
       }
-      required.emplace(rc.manifest->name, &b);
+      required.emplace(rm->name, &b);
       r.behaviours.push_back(&b);
       ++nodes;
     }
@@ -1165,16 +1198,15 @@ class Elaborator {
 
   ir::NodeId behaviourNode(const ast::Call& c, ir::NodeId parent, bool ensure) {
     const ResolvedCall& r = calls_[c.index];
-    ir::Node& node = newNode(ir::NodeKind::Behaviour, r.name, c.span, parent);
+    const Known& k = *r.known;
+    ir::Node& node = newNode(ir::NodeKind::Behaviour, k.name, c.span, parent);
     const ir::NodeId n = node.index;
     node.written = r.written;
-    node.arguments = r.arguments;
-    node.termination = r.manifest->termination;
-    if (r.manifest->duration_estimate) {
-      node.duration_estimate = toSeconds(*r.manifest->duration_estimate);
-    }
+    node.arguments = ir::ArgumentList::view(r.arguments, k.params.size());
+    node.termination = k.manifest->termination;
+    node.duration_estimate = k.duration_estimate;
     node.ensure = ensure;
-    if (prohibited_.count(r.manifest)) candidates_.push_back(n);
+    if (k.prohibited) candidates_.push_back(n);
     return n;
   }
 
@@ -1278,13 +1310,15 @@ class Elaborator {
   std::vector<std::unique_ptr<ResolvedEnsure>> ensures_;  // by WhileDef::index
   size_t resolved_calls_ = 0;
   /// One-word behaviour names found in the catalog (views of the source).
-  std::unordered_map<std::string_view, const sstar::BehaviourManifest*> found_;
+  std::unordered_map<std::string_view, Known*> found_;
+  /// By manifest, what its calls share.
+  std::unordered_map<const sstar::BehaviourManifest*, std::unique_ptr<Known>> known_;
   /// The graph; pass 1 keeps the calls' arguments in it.
   ir::Graph graph_;
   std::vector<ir::NodeId> whiles_;
   std::vector<ir::NodeId> whiles_end_;  ///< by while: the last node of its subtree
-  /// Manifests some ensure clause prohibits, and the behaviour nodes of them.
-  std::unordered_set<const sstar::BehaviourManifest*> prohibited_;
+  /// The behaviour nodes of manifests some ensure clause prohibits
+  /// (Known::prohibited).
   std::vector<ir::NodeId> candidates_;
   std::unordered_set<const Element*> warned_stuck_;
   size_t uses_ = 0;

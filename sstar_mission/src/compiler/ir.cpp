@@ -1027,6 +1027,53 @@ void nameSiblings(const uint32_t* kids, size_t m, std::vector<Segment>& seg,
   for (size_t i = 0; i < later.size(); ++i) seg[kids[later[i]]] = named[i];
 }
 
+/// Sibling sets already named that renamed some member. nameSiblings
+/// depends only on the segments of a set, in order, so a set with the same
+/// segments as one named before gets the same names; every inlined copy of
+/// a phase or while is such a set, so each shape is named once. Sets whose
+/// members all keep their segments are not kept (naming leaves them as
+/// they are).
+class NamedSets {
+ public:
+  /// The names of a set like `in[0..m)` named before, or null.
+  const Segment* find(const Segment* in, size_t m) const {
+    auto it = first_.find(key(in, m));
+    if (it == first_.end()) return nullptr;
+    for (uint32_t k = it->second; k != kNone; k = sets_[k].next) {
+      const Set& set = sets_[k];
+      if (set.size == m && std::equal(in, in + m, in_.begin() + set.at)) {
+        return out_.data() + set.at;
+      }
+    }
+    return nullptr;
+  }
+  /// Remembers that the set `in[0..m)` is named `out[0..m)`.
+  void add(const Segment* in, const Segment* out, size_t m) {
+    const auto k = static_cast<uint32_t>(sets_.size());
+    auto [it, fresh] = first_.emplace(key(in, m), k);
+    sets_.push_back({static_cast<uint32_t>(in_.size()), static_cast<uint32_t>(m),
+                     fresh ? kNone : it->second});
+    if (!fresh) it->second = k;
+    in_.insert(in_.end(), in, in + m);
+    out_.insert(out_.end(), out, out + m);
+  }
+
+ private:
+  static constexpr uint32_t kNone = 0xffffffffu;
+  struct Set {
+    uint32_t at, size;  ///< its members in in_ and out_
+    uint32_t next;      ///< an earlier set with the same key, or kNone
+  };
+  static uint64_t key(const Segment* in, size_t m) {
+    uint64_t h = m;
+    for (size_t i = 0; i < m; ++i) h = (h ^ in[i].hash) * 1099511628211ull;
+    return h;
+  }
+  std::unordered_map<uint64_t, uint32_t> first_;
+  std::vector<Set> sets_;
+  std::vector<Segment> in_, out_;
+};
+
 }  // namespace
 
 void Graph::assignIds() {
@@ -1086,10 +1133,23 @@ void Graph::assignIds() {
   }
   std::vector<uint32_t> count;
   std::vector<size_t> later;
+  NamedSets named;
+  std::vector<Segment> in, out;
   for (size_t k = 0; k + 1 < first.size(); ++k) {
-    if (first[k + 1] > first[k]) {
-      nameSiblings(kids.data() + first[k], first[k + 1] - first[k], seg, count, later, made);
+    const size_t m = first[k + 1] - first[k];
+    if (m == 0) continue;
+    const uint32_t* set = kids.data() + first[k];
+    in.resize(m);
+    for (size_t a = 0; a < m; ++a) in[a] = seg[set[a]];
+    if (const Segment* names = named.find(in.data(), m)) {
+      for (size_t a = 0; a < m; ++a) seg[set[a]] = names[a];
+      continue;
     }
+    nameSiblings(set, m, seg, count, later, made);
+    if (later.empty()) continue;  // every member kept its segment
+    out.resize(m);
+    for (size_t a = 0; a < m; ++a) out[a] = seg[set[a]];
+    named.add(in.data(), out.data(), m);
   }
 
   // Paths, parents first (every parent has a lower index, so its id is set);

@@ -121,7 +121,7 @@ constexpr Keyword kKeywords6[] = {{"ensure", TokenKind::KwEnsure},
                                   {"starts", TokenKind::KwStarts}};
 
 // Character classes, by byte.
-enum : uint8_t { kNameStart = 1, kNameChar = 2, kDigit = 4, kSpace = 8 };
+enum : uint8_t { kNameStart = 1, kNameChar = 2, kDigit = 4, kSpace = 8, kSingle = 16 };
 constexpr std::array<uint8_t, 256> makeClasses() {
   std::array<uint8_t, 256> c{};
   for (int b = 'a'; b <= 'z'; ++b) c[b] = kNameStart | kNameChar;
@@ -130,9 +130,27 @@ constexpr std::array<uint8_t, 256> makeClasses() {
   for (int b = '0'; b <= '9'; ++b) c[b] = kNameChar | kDigit;
   // std::isspace in the C locale.
   for (int b : {' ', '\t', '\n', '\v', '\f', '\r'}) c[b] = kSpace;
+  // Punctuation that is one byte whatever follows it.
+  for (int b : {';', ',', '(', ')', '[', ']', '{', '}', '.'}) c[b] = kSingle;
   return c;
 }
 constexpr std::array<uint8_t, 256> kClasses = makeClasses();
+// The token of a kSingle byte.
+constexpr std::array<TokenKind, 256> makeSingles() {
+  std::array<TokenKind, 256> k{};
+  for (auto& v : k) v = TokenKind::EndOfFile;
+  k[';'] = TokenKind::Semicolon;
+  k[','] = TokenKind::Comma;
+  k['('] = TokenKind::LParen;
+  k[')'] = TokenKind::RParen;
+  k['['] = TokenKind::LBracket;
+  k[']'] = TokenKind::RBracket;
+  k['{'] = TokenKind::LBrace;
+  k['}'] = TokenKind::RBrace;
+  k['.'] = TokenKind::Dot;
+  return k;
+}
+constexpr std::array<TokenKind, 256> kSingles = makeSingles();
 bool is(char c, uint8_t cls) { return (kClasses[static_cast<unsigned char>(c)] & cls) != 0; }
 bool isNameStart(char c) { return is(c, kNameStart); }
 bool isNameChar(char c) { return is(c, kNameChar); }
@@ -140,10 +158,32 @@ bool isDigit(char c) { return is(c, kDigit); }
 bool isSpace(char c) { return is(c, kSpace); }
 char lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
 
+/// By length (0 to 6), the first letters of the keywords of that length, a
+/// bit per letter: most names are rejected on these alone.
+constexpr std::array<uint32_t, 7> makeFirstLetters() {
+  std::array<uint32_t, 7> m{};
+  auto add = [&m](const Keyword* k, size_t n, size_t len) {
+    for (size_t i = 0; i < n; ++i) m[len] |= uint32_t{1} << (k[i].text[0] - 'a');
+  };
+  add(kKeywords2, std::size(kKeywords2), 2);
+  add(kKeywords3, std::size(kKeywords3), 3);
+  add(kKeywords4, std::size(kKeywords4), 4);
+  add(kKeywords5, std::size(kKeywords5), 5);
+  add(kKeywords6, std::size(kKeywords6), 6);
+  return m;
+}
+constexpr std::array<uint32_t, 7> kFirstLetters = makeFirstLetters();
+
 /// The keyword `word` spells, ignoring case when `fold`; null if none.
 /// Keywords are 2 to 6 lower-case letters, so most names are rejected on
 /// their length or first letter without comparing.
 const Keyword* keyword(std::string_view word, bool fold) {
+  if (word.size() < 2 || word.size() > 6) return nullptr;
+  {
+    const char c = fold ? lower(word[0]) : word[0];
+    if (c < 'a' || c > 'z' || (kFirstLetters[word.size()] & (uint32_t{1} << (c - 'a'))) == 0)
+      return nullptr;
+  }
   const Keyword* first = nullptr;
   size_t n = 0;
   switch (word.size()) {
@@ -176,6 +216,37 @@ const Keyword* keyword(std::string_view word, bool fold) {
   return nullptr;
 }
 
+/// `digits` (the number syntax above, without a unit) read exactly when it
+/// is a plain decimal of at most 15 digits: the digits as an integer and the
+/// power of ten are then exact doubles, so one division is correctly
+/// rounded, the same value from_chars gives (Clinger's fast path). False for
+/// anything else (an exponent, more digits).
+bool plainDecimal(std::string_view digits, double& out) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  size_t i = 0;
+  const bool negative = !digits.empty() && digits[0] == '-';
+  if (negative) i = 1;
+  uint64_t m = 0;
+  int count = 0, fraction = 0;
+  bool dot = false;
+  for (; i < digits.size(); ++i) {
+    const char c = digits[i];
+    if (c == '.') {
+      dot = true;
+      continue;
+    }
+    if (c < '0' || c > '9' || ++count > 15) return false;
+    m = m * 10 + static_cast<uint64_t>(c - '0');
+    fraction += dot;
+  }
+  if (count == 0) return false;
+  double v = static_cast<double>(m);
+  if (fraction > 0) v /= kPow10[fraction];
+  out = negative ? -v : v;
+  return true;
+}
+
 bool isValue(TokenKind k) {
   return k == TokenKind::Identifier || k == TokenKind::Number || k == TokenKind::RParen;
 }
@@ -185,7 +256,7 @@ bool isValue(TokenKind k) {
 Lexer::Lexer(const SourceFile& source, Diagnostics* diags, const LexerLimits& limits)
     : text_(source.text()), diags_(diags), limits_(limits) {}
 
-void Lexer::make(Token& t, TokenKind kind, uint32_t begin) const {
+inline void Lexer::make(Token& t, TokenKind kind, uint32_t begin) const {
   t.kind = kind;
   t.span = {begin, pos_};
   t.text = text_.substr(begin, pos_ - begin);
@@ -205,7 +276,8 @@ void Lexer::next(Token& t) {
     t = eof_;
     return;
   }
-  if (text_.size() > limits_.max_input_bytes) {
+  // The size is checked before the first token (finish() ends lexing then).
+  if (count_ == 0 && text_.size() > limits_.max_input_bytes) {
     if (diags_) {
       diags_->error(Span::at(0), "mission is " + std::to_string(text_.size()) + " bytes; at most " +
                                      std::to_string(limits_.max_input_bytes) + " are accepted");
@@ -215,8 +287,11 @@ void Lexer::next(Token& t) {
     t = eof_;
     return;
   }
+  const uint32_t size = static_cast<uint32_t>(text_.size());
   for (;;) {
-    skipTrivia();
+    // Blanks inline; comments (and what follows them) in skipTrivia.
+    while (pos_ < size && isSpace(text_[pos_])) ++pos_;
+    if (pos_ < size && text_[pos_] == '/') skipTrivia();
     if (atEnd()) break;
     if (count_ >= limits_.max_tokens) {
       if (diags_) {
@@ -226,7 +301,11 @@ void Lexer::next(Token& t) {
       break;
     }
     const char c = text_[pos_];
-    if (isNameStart(c)) {
+    if (is(c, kSingle)) {
+      // Most tokens are one byte of punctuation: no call for them.
+      const uint32_t begin = pos_++;
+      make(t, kSingles[static_cast<unsigned char>(c)], begin);
+    } else if (isNameStart(c)) {
       name(t);
     } else if (isDigit(c) || (c == '-' && isDigit(peek(1)) && !isValue(last_))) {
       number(t);
@@ -319,8 +398,10 @@ void Lexer::number(Token& t) {
   // from_chars reads exactly this syntax, correctly rounded like strtod, and
   // needs no NUL-terminated copy; out of range, strtod says what the value is
   // (inf, or a denormal or zero).
-  auto r = std::from_chars(digits.data(), digits.data() + digits.size(), t.number);
-  if (r.ec != std::errc()) t.number = std::strtod(std::string(digits).c_str(), nullptr);
+  if (!plainDecimal(digits, t.number)) {
+    auto r = std::from_chars(digits.data(), digits.data() + digits.size(), t.number);
+    if (r.ec != std::errc()) t.number = std::strtod(std::string(digits).c_str(), nullptr);
+  }
   if (!std::isfinite(t.number)) {
     if (diags_) {
       diags_->error(Span{begin, digits_end},

@@ -125,29 +125,26 @@ class TokenBuffer {
   TokenBuffer(const TokenBuffer&) = delete;
   TokenBuffer& operator=(const TokenBuffer&) = delete;
 
+  // The parser asks for a token several times per token, so the common case
+  // (a streamed token already lexed) is inline and one comparison; the rest
+  // (a vector's tokens, lexing more) is out of line. For a vector, end_
+  // stays 0, so every call takes the slow path.
+
   /// Token k; past the end, the EndOfFile token.
   const Token& at(size_t k) {
-    if (vector_ != nullptr) return vector_[std::min(k, size_ - 1)];
-    if (k >= end_) {
-      if (!pull(k)) k = end_ - 1;  // the EndOfFile token
-    }
-    return chunks_[k >> kShift][k & kMask];
+    if (k < end_) return chunks_[k >> kShift][k & kMask];
+    return slowAt(k);
   }
   /// Whether token k is the last one (the parser never moves past it).
   bool last(size_t k) {
-    if (vector_ != nullptr) return k + 1 >= size_;
-    if (k + 1 >= end_) pull(k + 1);
-    return k + 1 >= end_;
+    if (k + 1 < end_) return false;
+    return slowLast(k);
   }
   /// The parser is at token k and never looks back more than one token:
-  /// chunks wholly before the one before k's can be reused.
+  /// chunks wholly before the one before k's can be reused. What may be
+  /// released changes only when k enters a new chunk.
   void release(size_t k) {
-    if (vector_ != nullptr) return;
-    const size_t keep = (k >> kShift) == 0 ? 0 : (k >> kShift) - 1;
-    while (first_live_ < keep) {
-      free_.push_back(std::move(chunks_[first_live_]));
-      ++first_live_;
-    }
+    if ((k & kMask) == 0) slowRelease(k);
   }
   /// Lexes the rest of the text, so that the lexer reports every problem
   /// even where the parser stopped reading.
@@ -165,10 +162,33 @@ class TokenBuffer {
   static constexpr size_t kChunk = size_t{1} << kShift;
   static constexpr size_t kMask = kChunk - 1;
 
-  /// Lexes up to token k; false if the text ends before it.
+  __attribute__((noinline)) const Token& slowAt(size_t k) {
+    if (vector_ != nullptr) return vector_[std::min(k, size_ - 1)];
+    if (k >= end_) {
+      if (!pull(k)) k = end_ - 1;  // the EndOfFile token
+    }
+    return chunks_[k >> kShift][k & kMask];
+  }
+  __attribute__((noinline)) bool slowLast(size_t k) {
+    if (vector_ != nullptr) return k + 1 >= size_;
+    if (k + 1 >= end_) pull(k + 1);
+    return k + 1 >= end_;
+  }
+  void slowRelease(size_t k) {
+    if (vector_ != nullptr) return;
+    const size_t keep = (k >> kShift) == 0 ? 0 : (k >> kShift) - 1;
+    while (first_live_ < keep) {
+      free_.push_back(std::move(chunks_[first_live_]));
+      ++first_live_;
+    }
+  }
+
+  /// Lexes up to token k, and on to the end of its chunk (the lexer runs a
+  /// chunk at a time, and at() and last() find the tokens inline); false if
+  /// the text ends before token k.
   bool pull(size_t k) {
-    while (end_ <= k) {
-      if (eof_) return false;
+    while (end_ <= k || (end_ & kMask) != 0) {
+      if (eof_) return end_ > k;
       if ((end_ & kMask) == 0) {
         if (free_.empty()) {
           chunks_.push_back(std::make_unique<Token[]>(kChunk));
@@ -441,7 +461,7 @@ class Parser {
     return seq;
   }
 
-  std::optional<Connector> connector(Span& where, std::optional<Number>& delay) {
+  std::optional<Connector> connector(Span& where, const Number*& delay) {
     const Token& t = peek();
     where = t.span;
     switch (t.kind) {
@@ -461,7 +481,7 @@ class Parser {
           where = where.to(advance().span);
           if (at(TokenKind::Number)) {
             const Token& n = advance();
-            delay = Number{n.number, n.unit, n.span, n.unit_span};
+            delay = arena_->make<Number>(n.number, n.unit, n.span, n.unit_span);
           }
           return Connector::StartsAfter;
         }
@@ -499,7 +519,7 @@ class Parser {
     if (!lhs) return nullptr;
     for (;;) {
       Span where;
-      std::optional<Number> delay;
+      const Number* delay = nullptr;
       auto c = connector(where, delay);
       if (!c) break;
       if (!startsElement(peek().kind)) {
