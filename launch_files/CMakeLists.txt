@@ -5,10 +5,10 @@ find_package(catkin REQUIRED)
 
 catkin_package()
 
-install(FILES sim.launch record.launch view_bag.launch
+install(FILES sim.launch mission.launch record.launch view_bag.launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
-install(DIRECTORY rviz
+install(DIRECTORY rviz config
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
@@ -19,9 +19,12 @@ if(CATKIN_ENABLE_TESTING)
   # Every launch file parses and names packages and nodes that exist.
   roslaunch_add_file_check(sim.launch)
   roslaunch_add_file_check(record.launch)
+  roslaunch_add_file_check(mission.launch)
   roslaunch_add_file_check(view_bag.launch bag:=/dev/null)
   add_rostest(test/sim_node.test)
   add_rostest(test/stereo.test)
   add_rostest(test/multi_rover.test)
   add_rostest(test/sim_errors.test)
+  add_rostest(test/executive.test)
+  add_rostest(test/executive_stale.test)
 endif()

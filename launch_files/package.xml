@@ -10,6 +10,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>sstar_sim</exec_depend>
+  <exec_depend>sstar_mission</exec_depend>
   <exec_depend>sstar_description</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbag</exec_depend>
@@ -18,6 +19,8 @@
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>actionlib</test_depend>
+  <test_depend>rosnode</test_depend>
   <test_depend>sstar_msgs</test_depend>
   <test_depend>stereo_image_proc</test_depend>
   <test_depend>tf2_ros</test_depend>

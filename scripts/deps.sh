@@ -13,14 +13,14 @@ build=(build-essential cmake catkin python3-catkin-pkg python3-empy ros-core-dev
        libgtest-dev googletest libyaml-cpp-dev liburdfdom-dev liburdfdom-tools
        libbullet-dev libosmesa6-dev libeigen3-dev libopencv-dev libroslib-dev
        libtf2-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
-       libros-rosgraph-msgs-dev ros-robot-state-publisher)
+       libros-rosgraph-msgs-dev ros-robot-state-publisher libactionlib-dev libtf2-ros-dev)
 # Recording and viewing runs (record.launch, view_bag.launch); the tests check
 # those launch files, so they need them too.
 view=(rviz python3-rosbag librosbag-dev topic-tools libtopic-tools-dev xvfb)
 # rostest, and Debian's stereo_image_proc (with the package.xml files that
 # rospack and pluginlib need to find it and nodelet).
 test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-rt-dev graphviz python3-matplotlib
-      python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-ros
+      python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-ros python3-actionlib python3-std-msgs
       ros-stereo-image-proc libstereo-image-proc-dev libnodeletlib-tools ros-image-proc
       "${view[@]}")
 bench=("${build[@]}" libbenchmark-dev)

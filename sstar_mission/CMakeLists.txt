@@ -1,12 +1,14 @@
 cmake_minimum_required(VERSION 3.10)
 project(sstar_mission)
 
-find_package(catkin REQUIRED COMPONENTS sstar_core)
+# The libraries use sstar_core only; ROS is for the executive node.
+find_package(catkin REQUIRED COMPONENTS sstar_core roscpp std_msgs geometry_msgs nav_msgs
+  sensor_msgs rosgraph_msgs visualization_msgs tf2_ros actionlib sstar_msgs)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES sstar_mission_compiler sstar_mission_executive
+  LIBRARIES sstar_mission_compiler sstar_mission_robot sstar_mission_executive
   CATKIN_DEPENDS sstar_core
 )
 
@@ -30,23 +32,43 @@ add_library(sstar_mission_compiler
   src/compiler/units.cpp
 )
 target_include_directories(sstar_mission_compiler PUBLIC include)
-target_link_libraries(sstar_mission_compiler ${catkin_LIBRARIES} yaml-cpp)
+target_link_libraries(sstar_mission_compiler ${sstar_core_LIBRARIES} yaml-cpp)
 target_compile_features(sstar_mission_compiler PUBLIC cxx_std_17)
 target_compile_options(sstar_mission_compiler PRIVATE -Wall -Wextra)
 add_dependencies(sstar_mission_compiler ${catkin_EXPORTED_TARGETS})
 
-# The command-line compiler: check a mission, print its graph or network.
-# The executive's ROS-free parts (issue 5): the trace writer (docs/trace.md).
-add_library(sstar_mission_executive src/executive/trace_writer.cpp)
+# The robot as the network sees it (no ROS): its representations and the
+# standard behaviours (docs/executive.md).
+add_library(sstar_mission_robot src/robot/robot.cpp src/robot/behaviours.cpp)
+target_include_directories(sstar_mission_robot PUBLIC include)
+target_link_libraries(sstar_mission_robot PUBLIC sstar_mission_compiler)
+target_compile_options(sstar_mission_robot PRIVATE -Wall -Wextra)
+
+# The executive without ROS: compiler + network + missions, the trace
+# writer (docs/trace.md) and the stale-sensor watchdog.
+add_library(sstar_mission_executive
+  src/executive/executive.cpp
+  src/executive/trace_writer.cpp
+  src/executive/watchdog.cpp
+)
 target_include_directories(sstar_mission_executive PUBLIC include)
-target_link_libraries(sstar_mission_executive PUBLIC sstar_mission_compiler)
+target_link_libraries(sstar_mission_executive PUBLIC sstar_mission_robot sstar_mission_compiler)
 target_compile_options(sstar_mission_executive PRIVATE -Wall -Wextra)
 
+# The executive node (rosrun sstar_mission executive): a thin ROS adapter.
+add_executable(executive src/node/executive_node.cpp)
+target_link_libraries(executive sstar_mission_executive ${catkin_LIBRARIES})
+target_compile_options(executive PRIVATE -Wall -Wextra)
+add_dependencies(executive ${catkin_EXPORTED_TARGETS})
+
+# The command-line compiler: check a mission, print its graph or network.
+
 add_executable(sstar_missionc src/tools/missionc.cpp)
-target_link_libraries(sstar_missionc sstar_mission_compiler)
+target_link_libraries(sstar_missionc sstar_mission_robot sstar_mission_compiler)
 target_compile_options(sstar_missionc PRIVATE -Wall -Wextra)
 
-install(TARGETS sstar_mission_compiler sstar_mission_executive sstar_missionc
+install(TARGETS sstar_mission_compiler sstar_mission_robot sstar_mission_executive sstar_missionc
+  executive
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -64,6 +86,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(sstar_mission_test
     test/catalog_test.cpp
     test/diagnostics_test.cpp
+    test/executive_test.cpp
     test/elaborate_test.cpp
     test/golden_test.cpp
     test/ir_test.cpp
@@ -71,6 +94,7 @@ if(CATKIN_ENABLE_TESTING)
     test/missionc_test.cpp
     test/netplan_test.cpp
     test/parser_test.cpp
+    test/robot_test.cpp
     test/trace_writer_test.cpp
     test/units_test.cpp
   )
@@ -91,3 +115,14 @@ endif()
 #catkin_lint: ignore uninstalled_target
 add_executable(sstar_mission_bench EXCLUDE_FROM_ALL bench/compiler_bench.cpp)
 target_link_libraries(sstar_mission_bench sstar_mission_compiler)
+
+# The reflex benchmark (make bench; launch_files/reflex_bench.launch): the
+# executive's bumper-to-cmd_vel round trip against a plain roscpp echo node.
+#catkin_lint: ignore uninstalled_target
+add_executable(sstar_mission_reflex_bench EXCLUDE_FROM_ALL bench/reflex_bench.cpp)
+target_link_libraries(sstar_mission_reflex_bench ${catkin_LIBRARIES})
+add_dependencies(sstar_mission_reflex_bench ${catkin_EXPORTED_TARGETS})
+#catkin_lint: ignore uninstalled_target
+add_executable(sstar_mission_reflex_echo EXCLUDE_FROM_ALL bench/reflex_echo.cpp)
+target_link_libraries(sstar_mission_reflex_echo ${catkin_LIBRARIES})
+add_dependencies(sstar_mission_reflex_echo ${catkin_EXPORTED_TARGETS})

@@ -23,5 +23,7 @@ float32 progress          # 0..1: fraction of the mission's behaviour instances 
 uint32 instances_total    # number of behaviour instances in the mission
 uint32 instances_ended    # number of them that have ended (SUCCEEDED or FAILED)
 string[] running          # ids of the instances RUNNING now
+string[] phases           # ids of the phases around the running instances, outermost first
+string[] whiles           # ids of the while blocks executing now, outermost first
 uint32 exceptions         # number of exceptions raised so far
 string message            # human-readable summary of the status; may be empty

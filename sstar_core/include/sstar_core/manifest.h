@@ -49,7 +49,9 @@ struct ParamSpec {
   /// (e.g. "m", "rad", "s"; "" = dimensionless). Values reach the runtime in
   /// SI units.
   std::string unit;
-  /// Used when the argument is omitted and the slot has no default_rep.
+  /// Used when the argument is omitted and the slot has no default_rep; in
+  /// `unit`, like a bare number in a mission. The compiler converts it to SI;
+  /// a network built by hand (no number given) binds it as it is.
   std::optional<double> default_number;
   std::string description;
 };

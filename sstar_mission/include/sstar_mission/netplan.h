@@ -126,11 +126,13 @@ struct Instantiated {
 /// Creates the plan's instances and rules in `net`. Throws sstar::ConfigError
 /// (naming the instance or representation) when the network lacks a
 /// representation the plan binds or a behaviour type.
-Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net);
+/// The instances go into `group` (0: the network's own; the executive gives
+/// each mission a group of its own, removed when the mission is replaced).
+Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net, sstar::GroupId group = 0);
 /// The same for a plan that is not needed afterwards: its instances' ids,
 /// labels and lists are moved into the network instead of copied. The plan
 /// is left valid but with those strings and lists unspecified.
-Instantiated instantiate(NetworkPlan&& plan, sstar::Network& net);
+Instantiated instantiate(NetworkPlan&& plan, sstar::Network& net, sstar::GroupId group = 0);
 
 /// The network in the thesis's figure-13 style: behaviours (hexagons),
 /// representations (boxes), status representations, trigger arrows (bold),

@@ -12,6 +12,7 @@
 
 #include "sstar_core/completion.h"
 #include "sstar_core/registry.h"
+#include "sstar_mission/units.h"
 
 namespace sstar::mission {
 
@@ -124,6 +125,32 @@ class Planner {
     }
   }
 
+  // A manifest's default number is in its parameter's unit (as a bare
+  // number in the mission is); the runtime binds a default as it is, so a
+  // default that is not already in SI is bound here, converted, for each
+  // argument the mission leaves out.
+  void bindConvertedDefaults(std::string_view behaviour,
+                             std::vector<std::optional<PlanBinding>>& arguments) {
+    auto it = converted_defaults_.find(behaviour);
+    if (it == converted_defaults_.end()) {
+      std::vector<std::pair<size_t, double>> list;
+      if (const sstar::BehaviourManifest* m = catalog_.findBehaviour(std::string(behaviour))) {
+        for (size_t k = 0; k < m->params.size(); ++k) {
+          const sstar::ParamSpec& p = m->params[k];
+          const int slot = m->inputIndex(p.slot);
+          if (!p.default_number || slot < 0 || !m->inputs[slot].default_rep.empty()) continue;
+          const double si = toSI(*p.default_number, p.unit);
+          if (si != *p.default_number) list.emplace_back(k, si);
+        }
+      }
+      it = converted_defaults_.emplace(behaviour, std::move(list)).first;
+    }
+    for (const auto& [k, si] : it->second) {
+      if (arguments.size() <= k) arguments.resize(k + 1);
+      if (!arguments[k]) arguments[k] = PlanBinding{"", "", si};
+    }
+  }
+
   uint32_t add(PlanInstance i) {
     const auto k = static_cast<uint32_t>(plan_.instances.size());
     plan_.instances.push_back(std::move(i));
@@ -174,6 +201,7 @@ class Planner {
                 break;
             }
           }
+          bindConvertedDefaults(n.name, i.arguments);
           if (seen_types_.insert(n.name).second) mission_types_.emplace(n.name);
           break;
         case NodeKind::While: {
@@ -526,6 +554,8 @@ class Planner {
   std::unordered_map<NodeId, Ids> cancels_inside_;
   std::set<std::string> mission_types_;
   std::unordered_set<std::string_view> seen_types_;  ///< views of node names: the quick test
+  /// Per behaviour type: the parameters whose default must be bound converted.
+  std::unordered_map<std::string_view, std::vector<std::pair<size_t, double>>> converted_defaults_;
   std::set<std::string> reps_;
   std::string_view last_rep_;  ///< the last representation inserted in reps_
 };
@@ -721,7 +751,7 @@ namespace {
 /// consumes (true): then each instance's strings and lists are moved into
 /// the network instead of copied (an allocation or more per instance).
 template <bool kConsume, class Plan>
-Instantiated build(Plan& plan, sstar::Network& net) {
+Instantiated build(Plan& plan, sstar::Network& net, sstar::GroupId group) {
   static_assert(kConsume != std::is_const_v<Plan>, "only a plan it consumes is modified");
   auto give = [](auto& v) -> decltype(auto) {
     if constexpr (kConsume) {
@@ -732,7 +762,7 @@ Instantiated build(Plan& plan, sstar::Network& net) {
   };
   Instantiated out;
   out.instances.reserve(plan.instances.size());
-  net.reserve(plan.instances.size(), plan.rules.size());
+  net.reserve(plan.instances.size(), plan.rules.size(), group);
   // The mission's Start and End, by id (the network makes sure ids are
   // unique); they are the first instances of a planned mission. Found
   // before the ids are given away.
@@ -747,6 +777,7 @@ Instantiated build(Plan& plan, sstar::Network& net) {
   std::unordered_map<std::string_view, std::shared_ptr<sstar::Representation>> reps;
   for (auto& pi : plan.instances) {
     sstar::InstanceConfig cfg;
+    cfg.group = group;
     cfg.reactive = pi.reactive;
     if (pi.period) cfg.period = sstar::seconds(*pi.period);
     // Only the lists that hold something: a missing list is all defaults
@@ -818,12 +849,12 @@ Instantiated build(Plan& plan, sstar::Network& net) {
 
 }  // namespace
 
-Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net) {
-  return build<false>(plan, net);
+Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net, sstar::GroupId group) {
+  return build<false>(plan, net, group);
 }
 
-Instantiated instantiate(NetworkPlan&& plan, sstar::Network& net) {
-  return build<true>(plan, net);
+Instantiated instantiate(NetworkPlan&& plan, sstar::Network& net, sstar::GroupId group) {
+  return build<true>(plan, net, group);
 }
 
 }  // namespace sstar::mission

@@ -27,6 +27,7 @@
 #include "sstar_mission/diagnostics.h"
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
+#include "sstar_mission/robot.h"
 #include "sstar_mission/source.h"
 
 namespace {
@@ -59,6 +60,9 @@ options:
                           default behaviour); may be repeated
   --symbols FILE          a symbol file; may be repeated; read after every
                           manifest
+  --robot                 the standard robot's behaviours, representations and
+                          symbols, as the executive node knows them
+                          (docs/executive.md); read before any manifest
   --stats                 print sizes and the time of each phase on stderr
   --max-nodes N           the most nodes inlining may produce (default 4000000)
   -h, --help              print this help and exit
@@ -88,6 +92,7 @@ struct Options {
   Format format = Format::None;
   bool optimise = false;
   bool stats = false;
+  bool robot = false;
   std::vector<std::string> manifests;
   std::vector<std::string> symbols;
   std::optional<uint64_t> max_nodes;
@@ -156,6 +161,9 @@ Options parseArguments(int argc, char** argv) {
     } else if (name == "--stats") {
       flag();
       o.stats = true;
+    } else if (name == "--robot") {
+      flag();
+      o.robot = true;
     } else if (name == "--manifest") {
       o.manifests.push_back(value());
       if (o.manifests.back().empty()) usageError("option '--manifest' needs a file name");
@@ -297,6 +305,14 @@ int run(const Options& o) {
   // manifests' representations). Every file's problems are reported.
   auto t0 = std::chrono::steady_clock::now();
   Catalog catalog;
+  if (o.robot) {
+    // The executive's catalog (Executive's constructor does the same).
+    sstar::BehaviourRegistry registry;
+    sstar::robot::registerRobotBehaviours(registry);
+    catalog = Catalog::fromRegistry(registry);
+    sstar::robot::addRobotToCatalog(catalog);
+    catalog.default_behaviour = "Wander";
+  }
   bool catalog_ok = true;
   for (size_t k = 0; k < catalog_files.size(); ++k) {
     CatalogFile& c = catalog_files[k];

@@ -1,0 +1,366 @@
+#include "sstar_mission/executive.h"
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+#include <unordered_set>
+
+#include "sstar_core/completion.h"
+#include "sstar_core/registry.h"
+#include "sstar_mission/compile.h"
+
+namespace sstar::mission {
+
+const char* missionStateName(MissionState s) {
+  switch (s) {
+    case MissionState::Idle:
+      return "idle";
+    case MissionState::Compiling:
+      return "compiling";
+    case MissionState::Rejected:
+      return "rejected";
+    case MissionState::Running:
+      return "running";
+    case MissionState::Succeeded:
+      return "succeeded";
+    case MissionState::Failed:
+      return "failed";
+    case MissionState::Aborted:
+      return "aborted";
+    case MissionState::Preempted:
+      return "preempted";
+  }
+  return "?";
+}
+
+/// The running (or last) mission: its group in the network, its graph (for
+/// the phases and whiles around what runs) and its instances.
+struct Executive::Mission {
+  MissionReport report;
+  ir::Graph graph;
+  GroupId group = 0;
+  bool in_network = false;
+  std::vector<BehaviourInstance*> behaviours;  ///< Role::Mission, in plan order
+  std::vector<ir::NodeId> behaviour_nodes;     ///< their graph nodes
+  BehaviourInstance* start = nullptr;
+  BehaviourInstance* end = nullptr;
+  std::unordered_set<std::string> ids;  ///< every instance of the group
+};
+
+namespace {
+
+std::vector<DiagnosticLine> flatten(const SourceFile& source, const Diagnostics& diags) {
+  std::vector<DiagnosticLine> out;
+  auto add = [&](const Diagnostic& d) {
+    DiagnosticLine l;
+    l.severity = d.severity;
+    l.file = source.name();
+    l.message = d.message;
+    if (!source.text().empty() || d.span.begin > 0) {
+      const LineCol lc = source.lineCol(d.span.begin);
+      l.line = lc.line;
+      l.column = lc.column;
+      if (lc.line > 0 && lc.line <= source.lineCount()) l.source_line = source.line(lc.line);
+    }
+    out.push_back(std::move(l));
+  };
+  for (const auto& d : diags.all()) {
+    add(d);
+    for (const auto& n : d.notes) add(n);
+  }
+  return out;
+}
+
+}  // namespace
+
+Executive::Executive(ExecutiveOptions options)
+    : options_(std::move(options)),
+      registry_(options_.registry != nullptr ? options_.registry : &BehaviourRegistry::global()) {
+  if (options_.registry == nullptr) robot::registerRobotBehaviours(BehaviourRegistry::global());
+  NetworkOptions no;
+  no.clock = options_.clock;
+  no.workers = options_.workers;
+  no.trace = &buffer_;
+  no.registry = registry_;
+  net_ = std::make_unique<Network>(no);
+  robot_ = robot::addRobotRepresentations(*net_);
+  catalog_ = Catalog::fromRegistry(*registry_);
+  robot::addRobotToCatalog(catalog_);
+  if (options_.trace != nullptr) writer_ = std::make_unique<TraceWriter>(*options_.trace);
+
+  // The default behaviour's type is never a supporting behaviour, even when
+  // no default behaviour is placed ("-"): it would drive the rover whenever
+  // its trigger changed.
+  std::string def = options_.default_behaviour;
+  const bool place_default = def != "-";
+  if (def.empty() || def == "-")
+    def = catalog_.default_behaviour.empty() ? "Wander" : catalog_.default_behaviour;
+  if (const BehaviourManifest* m = catalog_.findBehaviour(def)) {
+    def = m->name;
+    present_.push_back(def);  // plans add it neither
+  } else {
+    def.clear();
+  }
+  catalog_.default_behaviour = place_default ? def : "";
+  if (options_.supporting) {
+    std::vector<std::string> sa;
+    for (const auto& r : catalog_.representations()) {
+      if (r.role != RepresentationRole::Internal) sa.push_back(r.name);
+    }
+    for (const std::string& type : completeNetwork(*registry_, sa, {}).supporting) {
+      if (type == def) continue;
+      InstanceConfig cfg;
+      cfg.id = type;
+      supporting_.push_back(&net_->addInstance(type, std::move(cfg)));
+      present_.push_back(type);
+    }
+  }
+  if (place_default && !def.empty()) {
+    InstanceConfig cfg;
+    cfg.id = def;
+    cfg.reactive = false;  // runs while no mission does: the executive starts and stops it
+    default_ = &net_->addInstance(def, std::move(cfg));
+    supporting_.push_back(default_);
+  }
+  net_->start();
+  if (default_ != nullptr) net_->activate(*default_);
+}
+
+Executive::~Executive() {
+  if (mission_ && mission_->report.state == MissionState::Running)
+    finish(MissionState::Aborted, "the executive shut down");
+  deliver();
+  net_.reset();  // stops the workers and timers before the buffer goes
+}
+
+uint64_t Executive::ownerOf(const std::string& instance) const {
+  if (mission_ && mission_->in_network && mission_->ids.count(instance))
+    return mission_->report.mission_id;
+  return 0;
+}
+
+void Executive::deliver() {
+  for (TraceRecord& r : buffer_.drain()) {
+    if (r.kind == TraceEvent::Kind::Transition) {
+      const uint64_t owner = ownerOf(r.instance);
+      if (writer_) writer_->transition(r, owner);
+      if (options_.on_transition) options_.on_transition(r, owner);
+    } else {
+      // The executive's own records name no instance: they belong to the
+      // mission that runs.
+      uint64_t owner = ownerOf(r.exception.source);
+      if (owner == 0 && mission_ && mission_->report.state == MissionState::Running &&
+          net_->instance(r.exception.source) == nullptr)
+        owner = mission_->report.mission_id;
+      if (owner != 0 && mission_ && owner == mission_->report.mission_id) {
+        ++mission_->report.exceptions;
+        mission_exceptions_.push_back(r.exception);
+      }
+      if (writer_) writer_->exception(r.exception, owner);
+      if (options_.on_exception) options_.on_exception(r.exception, owner);
+    }
+  }
+  if (options_.trace != nullptr) options_.trace->flush();
+}
+
+void Executive::announce() {
+  if (!mission_) return;
+  rejection_is_news_ = false;
+  const MissionReport r = report();
+  if (writer_) {
+    writer_->mission(net_->clock().now(), r.mission_id, r.name, missionStateName(r.state),
+                     r.message);
+  }
+  if (options_.on_mission) options_.on_mission(r);
+}
+
+MissionReport Executive::rejected(const std::string& name, const SourceFile& source,
+                                  const Diagnostics& diags) {
+  MissionReport r;
+  r.mission_id = next_id_++;
+  r.name = name;
+  r.state = MissionState::Rejected;
+  r.diagnostics = flatten(source, diags);
+  r.diagnostics_text = diags.rendered();
+  r.message = std::to_string(diags.errorCount()) + " error" + (diags.errorCount() == 1 ? "" : "s");
+  r.started = r.ended = net_->clock().now();
+  if (writer_) writer_->mission(r.started, r.mission_id, r.name, "rejected", r.message);
+  last_ = r;
+  rejection_is_news_ = true;
+  if (options_.on_mission) options_.on_mission(r);
+  return r;
+}
+
+MissionReport Executive::submit(const std::string& name, const std::string& text,
+                                const std::string& file, bool keep_pseudo_behaviours) {
+  deliver();
+  const std::string shown = file.empty() ? (name.empty() ? "mission" : name) : file;
+  SourceFile source(shown, text);
+  Diagnostics diags(source);
+  CompileResult compiled = compileMission(source, catalog_, diags);
+  if (!compiled.ok) return rejected(name, source, diags);
+
+  PlanOptions popts;
+  popts.optimise = !keep_pseudo_behaviours;
+  popts.supporting = options_.supporting;
+  popts.default_behaviour = "-";  // the executive's own, in group 0
+  popts.present = present_;
+  NetworkPlan plan = planNetwork(compiled.graph, catalog_, popts);
+  // Everything the plan binds must exist before the running mission is
+  // touched: a mission that cannot be built changes nothing.
+  for (const std::string& rep : plan.representations) {
+    if (!net_->representation(rep)) {
+      diags.error(Span{}, "the mission needs representation '" + rep +
+                              "', which this robot does not have");
+      return rejected(name, source, diags);
+    }
+  }
+
+  if (mission_ && mission_->report.state == MissionState::Running)
+    finish(MissionState::Preempted, "replaced by mission '" + name + "'", false);
+  mission_exceptions_.clear();
+
+  auto m = std::make_unique<Mission>();
+  m->report.mission_id = next_id_++;
+  m->report.name = name;
+  m->report.state = MissionState::Running;
+  m->report.diagnostics = flatten(source, diags);  // warnings
+  m->report.diagnostics_text = diags.rendered();
+  m->group = net_->addGroup();
+  for (const auto& pi : plan.instances) m->ids.insert(pi.id);
+  std::vector<PlanInstance::Role> roles;
+  roles.reserve(plan.instances.size());
+  for (const auto& pi : plan.instances) {
+    roles.push_back(pi.role);
+    if (pi.role == PlanInstance::Role::Mission) m->behaviour_nodes.push_back(pi.node);
+  }
+  m->graph = std::move(compiled.graph);
+  mission_ = std::move(m);
+  Instantiated made;
+  try {
+    made = instantiate(std::move(plan), *net_, mission_->group);
+  } catch (const std::exception& e) {
+    net_->removeGroup(mission_->group);
+    mission_->report.state = MissionState::Aborted;
+    mission_->report.message = std::string("the network could not be built: ") + e.what();
+    announce();
+    return report();
+  }
+  mission_->in_network = true;
+  for (size_t k = 0; k < made.instances.size(); ++k) {
+    if (roles[k] == PlanInstance::Role::Mission) mission_->behaviours.push_back(made.instances[k]);
+  }
+  mission_->report.instances_total = static_cast<uint32_t>(mission_->behaviours.size());
+  mission_->start = made.start;
+  mission_->end = made.end;
+  if (default_ != nullptr && made.start != nullptr && made.end != nullptr) {
+    // 5.3: the default behaviour runs while no mission does.
+    TemporalRule stop;
+    stop.sources = {made.start};
+    stop.event = RuleEvent::Started;
+    stop.action = RuleAction::Stop;
+    stop.targets = {default_};
+    stop.description = "the mission starts: the default behaviour stops";
+    net_->addRule(stop);
+  }
+  net_->start();  // arms the plan's own supporting behaviours
+  mission_->report.started = net_->clock().now();
+  announce();
+  if (made.start != nullptr) net_->activate(*made.start);
+  return report();
+}
+
+void Executive::finish(MissionState state, const std::string& message, bool resume_default) {
+  Mission& m = *mission_;
+  if (m.in_network) {
+    // Its trace up to here is the mission's; the stops that removing the
+    // group makes are too.
+    deliver();
+    net_->removeGroup(m.group);
+    deliver();
+    m.in_network = false;
+  }
+  m.report.state = state;
+  m.report.message = message;
+  m.report.ended = net_->clock().now();
+  m.report.running.clear();
+  m.report.phases.clear();
+  m.report.whiles.clear();
+  announce();
+  if (resume_default && default_ != nullptr) {
+    const BehaviourState s = default_->status().lifecycle;
+    if (s != BehaviourState::Active && s != BehaviourState::Running) net_->activate(*default_);
+  }
+}
+
+void Executive::cancel(MissionState as, const std::string& message) {
+  deliver();
+  if (mission_ && mission_->report.state == MissionState::Running) finish(as, message);
+}
+
+void Executive::poll() {
+  deliver();
+  if (!mission_ || mission_->report.state != MissionState::Running || mission_->end == nullptr)
+    return;
+  if (!mission_->end->status().ended()) return;
+  bool failed = false;
+  for (BehaviourInstance* b : mission_->behaviours)
+    failed = failed || b->status().lifecycle == BehaviourState::Failed;
+  // Counted before the group goes.
+  const MissionReport before = report();
+  mission_->report.instances_ended = before.instances_ended;
+  finish(failed ? MissionState::Failed : MissionState::Succeeded,
+         failed ? "a behaviour failed" : "");
+}
+
+MissionReport Executive::report() const {
+  // A running mission is the news; a rejected submission only when nothing runs.
+  if (!mission_ || (rejection_is_news_ && mission_->report.state != MissionState::Running))
+    return last_;
+  MissionReport r = mission_->report;
+  if (!mission_->in_network) return r;
+  uint32_t ended = 0;
+  std::set<ir::NodeId> around;
+  for (size_t k = 0; k < mission_->behaviours.size(); ++k) {
+    const BehaviourStatus s = mission_->behaviours[k]->status();
+    if (s.ended()) ++ended;
+    if (s.lifecycle == BehaviourState::Running) {
+      r.running.push_back(mission_->behaviours[k]->id());
+      const ir::NodeId n = mission_->behaviour_nodes[k];
+      if (n == ir::kNoNode) continue;
+      for (ir::NodeId p = mission_->graph.node(n).parent; p != ir::kNoNode;
+           p = mission_->graph.node(p).parent)
+        around.insert(p);
+    }
+  }
+  r.instances_ended = ended;
+  // Outermost first.
+  auto depth = [&](ir::NodeId n) {
+    int d = 0;
+    for (ir::NodeId p = mission_->graph.node(n).parent; p != ir::kNoNode;
+         p = mission_->graph.node(p).parent)
+      ++d;
+    return d;
+  };
+  std::vector<ir::NodeId> groups(around.begin(), around.end());
+  std::stable_sort(groups.begin(), groups.end(),
+                   [&](ir::NodeId a, ir::NodeId b) { return depth(a) < depth(b); });
+  for (ir::NodeId g : groups) {
+    const ir::Node& node = mission_->graph.node(g);
+    (node.kind == ir::NodeKind::While ? r.whiles : r.phases).emplace_back(std::string(node.id));
+  }
+  return r;
+}
+
+void Executive::raise(ExceptionKind kind, const std::string& source, const std::string& what,
+                      std::vector<std::pair<std::string, Value>> values) {
+  ExceptionRecord rec;
+  rec.stamp = net_->clock().now();
+  rec.kind = kind;
+  rec.source = source;
+  rec.what = what;
+  rec.values = std::move(values);
+  net_->exceptions().push(std::move(rec), "executive");
+}
+
+}  // namespace sstar::mission

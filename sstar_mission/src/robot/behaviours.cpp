@@ -1,0 +1,356 @@
+// The standard behaviours of the robot (docs/executive.md lists them with
+// their manifests). Every driving behaviour contributes to the fusing
+// Locomotor, so the runtime takes its contribution back when it ends or is
+// inhibited (a reflex that inhibits it takes over the wheels, and the rover
+// stops when nothing drives it).
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "sstar_mission/robot.h"
+
+namespace sstar::robot {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+SlotSpec input(const char* name, const char* type, const char* rep, bool trigger,
+               const char* what = "") {
+  return SlotSpec{name, type, rep, trigger, what};
+}
+SlotSpec numberSlot(const char* name) { return SlotSpec{name, "number", "", false, ""}; }
+ParamSpec numberParam(const char* name, const char* unit, double default_in_unit,
+                      const char* what) {
+  ParamSpec p;
+  p.name = name;
+  p.slot = name;
+  p.kinds = kNumberArg;
+  p.unit = unit;
+  p.default_number = default_in_unit;
+  p.description = what;
+  return p;
+}
+SlotSpec locomotorOut() { return SlotSpec{"locomotor", "Locomotor", kLocomotor, false, ""}; }
+SlotSpec mastOut() { return SlotSpec{"mast", "CameraMast", kCameraMast, false, ""}; }
+
+
+/// Drives straight for a distance (negative = backwards), closed-loop on the
+/// odometry pose: ends when the rover is that far from where it started.
+class MoveForward final : public PureBehaviour {
+ public:
+  enum In { kDistance, kSpeed, kPoseIn };
+  enum Out { kLocomotorOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "MoveForward";
+    m.description = "Drive straight for a distance (negative = backwards), on odometry";
+    m.inputs = {numberSlot("distance"), numberSlot("speed"),
+                input("pose", "Pose", kPose, true, "Odometry")};
+    m.outputs = {locomotorOut()};
+    m.params = {numberParam("distance", "m", 1.0, "How far"),
+                numberParam("speed", "m/s", 0.3, "The cruise speed")};
+    m.incompatible = {"Wander"};
+    m.period = seconds(0.1);
+    m.duration_estimate = seconds(10);
+    return m;
+  }
+  explicit MoveForward(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    const Pose2D pose = ctx.get<Pose2D>(kPoseIn);
+    const double goal = ctx.number(kDistance);
+    if (ctx.firstCycle()) {
+      x0_ = pose.x;
+      y0_ = pose.y;
+    }
+    const double travelled = std::hypot(pose.x - x0_, pose.y - y0_);
+    const double left = std::abs(goal) - travelled;
+    if (left <= 0.005) return CycleResult::Succeeded;  // the runtime retracts the drive
+    // Slow down over the last stretch so that the end is not overshot.
+    const double speed = std::max(0.03, std::min(std::abs(ctx.number(kSpeed)), 1.5 * left));
+    ctx.contribute(kLocomotorOut, Velocity{goal < 0 ? -speed : speed, 0.0});
+    return CycleResult::Continue;
+  }
+
+ private:
+  double x0_ = 0, y0_ = 0;
+};
+
+/// Turns in place by an angle (positive = counter-clockwise), on odometry.
+class Turn final : public PureBehaviour {
+ public:
+  enum In { kAngle, kRate, kPoseIn };
+  enum Out { kLocomotorOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "Turn";
+    m.description = "Turn in place by an angle (positive = counter-clockwise), on odometry";
+    m.inputs = {numberSlot("angle"), numberSlot("rate"),
+                input("pose", "Pose", kPose, true, "Odometry")};
+    m.outputs = {locomotorOut()};
+    m.params = {numberParam("angle", "deg", 90.0, "How far to turn"),
+                numberParam("rate", "deg/s", 35.0, "The turn rate")};
+    m.incompatible = {"Wander"};
+    m.period = seconds(0.1);
+    m.duration_estimate = seconds(10);
+    return m;
+  }
+  explicit Turn(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    const Pose2D pose = ctx.get<Pose2D>(kPoseIn);
+    const double goal = ctx.number(kAngle);
+    if (ctx.firstCycle()) {
+      last_ = pose.theta;
+      turned_ = 0;
+    }
+    // Unwrapped: the heading crosses +-pi on the way round.
+    turned_ += std::remainder(pose.theta - last_, 2 * M_PI);
+    last_ = pose.theta;
+    const double left = std::abs(goal) - std::abs(turned_);
+    if (left <= 0.5 * kDeg) return CycleResult::Succeeded;
+    const double rate = std::max(2 * kDeg, std::min(std::abs(ctx.number(kRate)), 2.0 * left));
+    ctx.contribute(kLocomotorOut, Velocity{0.0, goal < 0 ? -rate : rate});
+    return CycleResult::Continue;
+  }
+
+ private:
+  double last_ = 0, turned_ = 0;
+};
+
+/// Does nothing for a while: ends once the time has passed.
+class Wait final : public PureBehaviour {
+ public:
+  enum In { kDuration };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "Wait";
+    m.description = "Wait for a time";
+    m.inputs = {numberSlot("duration")};
+    m.params = {numberParam("duration", "s", 1.0, "How long")};
+    m.period = seconds(0.05);
+    return m;
+  }
+  explicit Wait(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    if (ctx.firstCycle()) start_ = ctx.now();
+    return ctx.now() - start_ >= seconds(ctx.number(kDuration)) ? CycleResult::Succeeded
+                                                                : CycleResult::Continue;
+  }
+
+ private:
+  Time start_{0};
+};
+
+/// Holds the rover still: drives the locomotor's base to zero and inhibits
+/// whatever else drives, until stopped (a while block's `ensure (speed ==
+/// 0)` companion, or the end of a `during`).
+class StandStill final : public PureBehaviour {
+ public:
+  enum Out { kLocomotorOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "StandStill";
+    m.description = "Keep the rover still, inhibiting the other driving behaviours";
+    m.outputs = {locomotorOut()};
+    m.incompatible = {"Wander", "MoveForward", "Turn"};
+    m.termination = Termination::Continuous;
+    return m;
+  }
+  explicit StandStill(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    ctx.contribute(kLocomotorOut, Velocity{});
+    return CycleResult::Continue;
+  }
+};
+
+/// The mast behaviours: command a target, end when the mast has reached it
+/// (or has stopped short of it, when a joint limit clamped the command).
+class MastMove : public PureBehaviour {
+ public:
+  enum In { kStateIn };
+  enum Out { kMastOut };
+  static BehaviourManifest base(const char* name, const char* what) {
+    BehaviourManifest m;
+    m.name = name;
+    m.description = what;
+    m.inputs = {input("state", "MastState", kMastState, true, "The mast's measured pose")};
+    m.outputs = {mastOut()};
+    m.period = seconds(0.1);
+    m.duration_estimate = seconds(5);
+    return m;
+  }
+  CycleResult cycle(CycleContext& ctx) override {
+    const MastState state = ctx.get<MastState>(kStateIn);
+    if (ctx.firstCycle()) {
+      // From the last commanded pose, so that turns add up exactly.
+      auto mast = ctx.write<MastTarget>(kMastOut);
+      target(ctx, *mast, state);
+      goal_ = *mast;
+      sent_ = ctx.now();
+      return CycleResult::Continue;
+    }
+    const double off = std::max({std::abs(state.height - goal_.height),
+                                 std::abs(std::remainder(state.yaw - goal_.yaw, 2 * M_PI)),
+                                 std::abs(state.pitch - goal_.pitch),
+                                 std::abs(state.roll - goal_.roll)});
+    if (state.known && !state.busy && off < 0.01) return CycleResult::Succeeded;
+    // Stopped short (a limit clamped the command): done once the mast has
+    // had time to start and is idle again.
+    const bool fresh = ctx.input(kStateIn).meta().stamp > sent_ + seconds(0.5);
+    if (state.known && !state.busy && fresh) return CycleResult::Succeeded;
+    return CycleResult::Continue;
+  }
+
+ protected:
+  virtual void target(CycleContext& ctx, MastTarget& mast, const MastState& state) = 0;
+  MastTarget goal_;
+  Time sent_{0};
+};
+
+class RaiseMast final : public MastMove {
+ public:
+  enum In { kStateIn, kHeight };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m = base("RaiseMast", "Extend the mast");
+    m.inputs.push_back(numberSlot("height"));
+    m.params = {numberParam("height", "m", 0.35, "The height to extend it to")};
+    return m;
+  }
+  explicit RaiseMast(const InstanceConfig&) {}
+  void target(CycleContext& ctx, MastTarget& mast, const MastState&) override {
+    mast.height = ctx.number(kHeight);
+  }
+};
+
+class LowerMast final : public MastMove {
+ public:
+  static BehaviourManifest manifest() { return base("LowerMast", "Retract the mast"); }
+  explicit LowerMast(const InstanceConfig&) {}
+  void target(CycleContext&, MastTarget& mast, const MastState&) override { mast.height = 0; }
+};
+
+class TurnCamera final : public MastMove {
+ public:
+  enum In { kStateIn, kAngle };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m =
+        base("TurnCamera", "Turn the camera about the mast by an angle (positive = left)");
+    m.inputs.push_back(numberSlot("angle"));
+    m.params = {numberParam("angle", "deg", 45.0, "How far")};
+    m.duration_estimate = seconds(2);
+    return m;
+  }
+  explicit TurnCamera(const InstanceConfig&) {}
+  void target(CycleContext& ctx, MastTarget& mast, const MastState&) override {
+    mast.yaw = std::remainder(mast.yaw + ctx.number(kAngle), 2 * M_PI);
+  }
+};
+
+/// Figure 8's reflex: triggered by a bumper press, inhibits whatever drives
+/// forward, backs away, turns a random angle, then ends.
+class Collide final : public PureBehaviour {
+ public:
+  enum In { kCollision };
+  enum Out { kLocomotorOut };
+  static constexpr double kBackSpeed = 0.2;  // m/s
+  static constexpr double kBackTime = 0.8;   // s
+  static constexpr double kTurnRate = 0.8;   // rad/s
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "Collide";
+    m.description = "Back away from what the bumper touched and turn a random angle";
+    m.inputs = {input("collision", "CollisionSensor", kCollisionSensor, true, "The bumpers")};
+    m.outputs = {locomotorOut()};
+    m.incompatible = {"Wander", "MoveForward", "Turn", "GoToTarget", "GotoLandmark"};
+    m.start_mode = StartMode::OnTrigger;
+    m.reactive = true;
+    m.period = seconds(0.05);
+    m.duration_estimate = seconds(3);
+    return m;
+  }
+  explicit Collide(const InstanceConfig& cfg) : rng_(std::hash<std::string>()(cfg.id)) {}
+  bool relevant(const CycleContext& ctx) override {
+    // Only a press matters; letting go does not start it.
+    return !ctx.triggered(kCollision) || ctx.get<Contact>(kCollision).contact;
+  }
+  CycleResult cycle(CycleContext& ctx) override {
+    if (ctx.firstCycle()) {
+      start_ = ctx.now();
+      turn_time_ = std::uniform_real_distribution<double>(0.6, 2.0)(rng_);
+      sign_ = std::bernoulli_distribution(0.5)(rng_) ? 1.0 : -1.0;
+    }
+    const double t = toSeconds(ctx.now() - start_);
+    if (t < kBackTime) {
+      ctx.contribute(kLocomotorOut, Velocity{-kBackSpeed, 0.0});
+    } else if (t < kBackTime + turn_time_) {
+      ctx.contribute(kLocomotorOut, Velocity{0.0, sign_ * kTurnRate});
+    } else {
+      return CycleResult::Succeeded;
+    }
+    return CycleResult::Continue;
+  }
+
+ private:
+  std::minstd_rand rng_;
+  Time start_{0};
+  double turn_time_ = 1, sign_ = 1;
+};
+
+/// The default behaviour: drive forward, veering away from obstacles ahead.
+class Wander final : public PureBehaviour {
+ public:
+  enum In { kProximityIn, kSpeed };
+  enum Out { kLocomotorOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "Wander";
+    m.description = "Drive forward, veering away from obstacles ahead (the default behaviour)";
+    m.inputs = {input("proximity", "Proximity", kProximitySensor, true, "The sonar ring"),
+                numberSlot("speed")};
+    m.outputs = {locomotorOut()};
+    m.params = {numberParam("speed", "m/s", 0.3, "The cruise speed")};
+    m.termination = Termination::Continuous;
+    m.start_mode = StartMode::OnTrigger;
+    m.reactive = true;
+    m.period = seconds(0.1);
+    return m;
+  }
+  explicit Wander(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    const Proximity p = ctx.get<Proximity>(kProximityIn);
+    const double speed = ctx.number(kSpeed);
+    const double ahead = p.nearestWithin(0, 40 * kDeg);
+    const double left = p.nearestWithin(60 * kDeg, 30 * kDeg);
+    const double right = p.nearestWithin(-60 * kDeg, 30 * kDeg);
+    constexpr double kAvoid = 0.8;  // m
+    Velocity v{speed, 0};
+    if (ahead < kAvoid) {
+      // Slow down and turn towards the more open side.
+      v.speed = speed * std::max(0.0, (ahead - 0.3) / (kAvoid - 0.3));
+      v.turn_rate = left >= right ? 0.8 : -0.8;
+    } else if (std::min(left, right) < 0.5 * kAvoid) {
+      v.turn_rate = left >= right ? 0.4 : -0.4;
+    }
+    ctx.contribute(kLocomotorOut, v);
+    return CycleResult::Continue;
+  }
+};
+
+}  // namespace
+
+void registerRobotBehaviours(BehaviourRegistry& registry) {
+  auto add = [&](auto tag) {
+    using B = typename decltype(tag)::type;
+    if (registry.find(B::manifest().name) == nullptr) registry.add<B>();
+  };
+  add(std::common_type<MoveForward>{});
+  add(std::common_type<Turn>{});
+  add(std::common_type<Wait>{});
+  add(std::common_type<StandStill>{});
+  add(std::common_type<RaiseMast>{});
+  add(std::common_type<LowerMast>{});
+  add(std::common_type<TurnCamera>{});
+  add(std::common_type<Collide>{});
+  add(std::common_type<Wander>{});
+}
+
+}  // namespace sstar::robot

@@ -1,0 +1,288 @@
+// The executive without ROS (executive.h): missions in, replaced, rejected
+// and cancelled, on a manual clock with a kinematic rover the test steps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "sstar_mission/executive.h"
+
+namespace {
+
+using namespace sstar;
+using namespace sstar::mission;
+using sstar::robot::Pose2D;
+using sstar::robot::Velocity;
+
+struct Rig {
+  explicit Rig(std::string default_behaviour = "") {
+    robot::registerRobotBehaviours(registry);
+    ExecutiveOptions o;
+    o.clock = clock;
+    o.workers = 2;
+    o.registry = &registry;
+    o.default_behaviour = std::move(default_behaviour);
+    o.trace = &trace;
+    o.on_mission = [this](const MissionReport& r) { announced.push_back(r); };
+    exec = std::make_unique<Executive>(std::move(o));
+  }
+  void step(double dt = 0.01) {
+    exec->network().runFor(seconds(dt));
+    const auto& reps = exec->robot();
+    const Velocity v = reps.locomotor->get();
+    Pose2D p = reps.pose->get();
+    p.theta = std::remainder(p.theta + v.turn_rate * dt, 2 * M_PI);
+    p.x += v.speed * std::cos(p.theta) * dt;
+    p.y += v.speed * std::sin(p.theta) * dt;
+    reps.pose->set(p, "world", clock->now());
+    exec->poll();
+  }
+  void run(double seconds_) {
+    for (double t = 0; t < seconds_; t += 0.01) step();
+  }
+  bool runUntil(MissionState s, double limit) {
+    for (double t = 0; t < limit; t += 0.01) {
+      if (exec->report().state == s) return true;
+      step();
+    }
+    return exec->report().state == s;
+  }
+  std::vector<std::string> traceLines() const {
+    std::vector<std::string> out;
+    std::istringstream in(trace.str());
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  }
+  size_t count(const std::string& needle) const {
+    size_t n = 0;
+    for (const auto& l : traceLines()) n += l.find(needle) != std::string::npos;
+    return n;
+  }
+
+  BehaviourRegistry registry;
+  std::shared_ptr<ManualClock> clock = std::make_shared<ManualClock>();
+  std::ostringstream trace;
+  std::vector<MissionReport> announced;
+  std::unique_ptr<Executive> exec;
+};
+
+TEST(Executive, SupportingAndDefaultBehavioursRunWithoutAMission) {
+  Rig rig;
+  ASSERT_NE(rig.exec->defaultBehaviour(), nullptr);
+  EXPECT_EQ(rig.exec->defaultBehaviour()->behaviour(), "Wander");
+  auto* collide = rig.exec->network().instance("Collide");
+  ASSERT_NE(collide, nullptr);
+  EXPECT_EQ(collide->state(), BehaviourState::Active);  // armed
+  EXPECT_EQ(rig.exec->report().state, MissionState::Idle);
+}
+
+TEST(Executive, AMissionRunsToCompletionAndIsTraced) {
+  Rig rig;
+  MissionReport r = rig.exec->submit("square", "start move forward (1); turn (90) end");
+  ASSERT_EQ(r.state, MissionState::Running) << r.diagnostics_text;
+  EXPECT_EQ(r.mission_id, 1u);
+  EXPECT_EQ(r.instances_total, 2u);
+  // The default behaviour stops while the mission runs.
+  rig.step();
+  EXPECT_TRUE(rig.exec->defaultBehaviour()->status().ended());
+  rig.run(0.5);
+  r = rig.exec->report();
+  ASSERT_EQ(r.running.size(), 1u);
+  EXPECT_EQ(r.running[0], "MoveForward");
+  ASSERT_TRUE(rig.runUntil(MissionState::Succeeded, 30));
+  r = rig.exec->report();
+  EXPECT_EQ(r.instances_ended, 2u);
+  EXPECT_DOUBLE_EQ(r.progress(), 1.0);
+  EXPECT_NEAR(rig.exec->robot().pose->get().x, 1.0, 0.02);
+  // Wander resumes once the mission is over.
+  rig.step();
+  EXPECT_FALSE(rig.exec->defaultBehaviour()->status().ended());
+
+  EXPECT_EQ(rig.count("\"event\":\"mission\",\"mission_id\":1,\"name\":\"square\",\"state\":\"running\""), 1u);
+  EXPECT_EQ(rig.count("\"state\":\"succeeded\""), 1u);
+  EXPECT_GE(rig.count("\"mission_id\":1,\"instance\":\"MoveForward\""), 2u);
+  // Sequence numbers are contiguous.
+  const auto lines = rig.traceLines();
+  for (size_t k = 0; k < lines.size(); ++k)
+    ASSERT_EQ(lines[k].rfind("{\"seq\":" + std::to_string(k + 1) + ",", 0), 0u) << lines[k];
+  ASSERT_GE(rig.announced.size(), 2u);
+  EXPECT_EQ(rig.announced.front().state, MissionState::Running);
+  EXPECT_EQ(rig.announced.back().state, MissionState::Succeeded);
+}
+
+TEST(Executive, AMalformedMissionIsRejectedAndTheRunningOneGoesOn) {
+  Rig rig;
+  ASSERT_EQ(rig.exec->submit("long", "start move forward (5) end").state, MissionState::Running);
+  rig.run(1.0);
+  const size_t before = rig.traceLines().size();
+  MissionReport bad = rig.exec->submit("bad", "start move forwrd (1) end", "bad.sstar");
+  EXPECT_EQ(bad.state, MissionState::Rejected);
+  EXPECT_EQ(bad.mission_id, 2u);
+  ASSERT_FALSE(bad.diagnostics.empty());
+  EXPECT_EQ(bad.diagnostics[0].file, "bad.sstar");
+  EXPECT_EQ(bad.diagnostics[0].line, 1u);
+  EXPECT_EQ(bad.diagnostics[0].column, 7u);
+  EXPECT_EQ(bad.diagnostics[0].source_line, "start move forwrd (1) end");
+  EXPECT_NE(bad.diagnostics_text.find("bad.sstar:1:7: error:"), std::string::npos)
+      << bad.diagnostics_text;
+  EXPECT_NE(bad.diagnostics_text.find("did you mean"), std::string::npos) << bad.diagnostics_text;
+  // The running mission is untouched and keeps being traced.
+  MissionReport r = rig.exec->report();
+  EXPECT_EQ(r.mission_id, 1u);
+  EXPECT_EQ(r.state, MissionState::Running);
+  ASSERT_TRUE(rig.runUntil(MissionState::Succeeded, 60));
+  EXPECT_EQ(rig.exec->report().mission_id, 1u);
+  EXPECT_NEAR(rig.exec->robot().pose->get().x, 5.0, 0.03);
+  // Its trace went on after the rejection (the line at `before`).
+  const auto lines = rig.traceLines();
+  ASSERT_GT(lines.size(), before + 1);
+  EXPECT_NE(lines[before].find("\"state\":\"rejected\""), std::string::npos) << lines[before];
+  bool ended = false;
+  for (size_t k = before + 1; k < lines.size(); ++k)
+    ended = ended || lines[k].find("\"mission_id\":1,\"instance\":\"MoveForward\",\"behaviour\":\"MoveForward\",\"from\":\"running\",\"to\":\"succeeded\"") != std::string::npos;
+  EXPECT_TRUE(ended);
+}
+
+TEST(Executive, AReplacedMissionLeavesNoInhibitionHeldAndTheReflexesKeepRunning) {
+  Rig rig;
+  // W prohibits Collide while it runs: Collide's counter is 1.
+  ASSERT_EQ(rig.exec->submit("hold", "while W { move forward (10); } ensure (!Collide()) start W end")
+                .state,
+            MissionState::Running)
+      << rig.exec->report().diagnostics_text;
+  rig.run(0.5);
+  auto* collide = rig.exec->network().instance("Collide");
+  ASSERT_NE(collide, nullptr);
+  EXPECT_EQ(collide->status().inhibitions, 1u);
+  EXPECT_EQ(collide->state(), BehaviourState::Inhibited);
+  const size_t instances_before = rig.exec->network().instances().size();
+
+  // The next mission inhibits nothing: every counter must be back at zero.
+  MissionReport next = rig.exec->submit("next", "start wait (2) end");
+  ASSERT_EQ(next.state, MissionState::Running);
+  EXPECT_EQ(next.mission_id, 2u);
+  // The first mission ended preempted and its instances went.
+  bool preempted = false;
+  for (const auto& a : rig.announced)
+    preempted = preempted || (a.mission_id == 1 && a.state == MissionState::Preempted);
+  EXPECT_TRUE(preempted);
+  EXPECT_EQ(rig.exec->network().instance("W/MoveForward"), nullptr);
+  EXPECT_LT(rig.exec->network().instances().size(), instances_before);
+  // Collide is free again and still armed: a bump starts it.
+  EXPECT_EQ(collide->status().inhibitions, 0u);
+  EXPECT_EQ(collide->state(), BehaviourState::Active);
+  for (auto* inst : rig.exec->network().instances()) EXPECT_EQ(inst->status().inhibitions, 0u) << inst->id();
+  robot::Contact c;
+  c.contact = true;
+  rig.exec->robot().collision->set(c, "world", rig.clock->now());
+  rig.step();
+  EXPECT_EQ(collide->state(), BehaviourState::Running);
+  // The trace says the old instances stopped, as the old mission's.
+  EXPECT_GE(rig.count("\"mission_id\":1,\"instance\":\"W/MoveForward\",\"behaviour\":\"MoveForward\",\"from\":\"running\",\"to\":\"succeeded\""), 1u);
+  ASSERT_TRUE(rig.runUntil(MissionState::Succeeded, 30));
+}
+
+TEST(Executive, ManyReplacementsDoNotGrowTheNetwork) {
+  Rig rig;
+  size_t instances = 0, reps = 0;
+  for (int k = 0; k < 30; ++k) {
+    ASSERT_EQ(rig.exec->submit("m", "start move forward (1); turn (45); wait (2) end").state,
+              MissionState::Running);
+    rig.run(0.05);
+    if (k == 1) {
+      instances = rig.exec->network().instances().size();
+      reps = rig.exec->network().representations().size();
+    }
+  }
+  EXPECT_EQ(rig.exec->network().instances().size(), instances);
+  EXPECT_EQ(rig.exec->network().representations().size(), reps);
+}
+
+TEST(Executive, CancelPreemptsAndTheDefaultBehaviourResumes) {
+  Rig rig;
+  ASSERT_EQ(rig.exec->submit("m", "start move forward (10) end").state, MissionState::Running);
+  rig.run(1.0);
+  rig.exec->cancel(MissionState::Preempted, "cancelled");
+  MissionReport r = rig.exec->report();
+  EXPECT_EQ(r.state, MissionState::Preempted);
+  EXPECT_EQ(r.message, "cancelled");
+  EXPECT_TRUE(r.running.empty());
+  rig.step();
+  const auto s = rig.exec->defaultBehaviour()->status().lifecycle;
+  EXPECT_TRUE(s == BehaviourState::Active || s == BehaviourState::Running);
+  EXPECT_EQ(rig.exec->robot().locomotor->contributors() <= 1u, true);  // Wander at most
+  EXPECT_EQ(rig.count("\"state\":\"preempted\""), 1u);
+}
+
+TEST(Executive, PhasesAndWhilesAroundWhatRuns) {
+  Rig rig("-");
+  ASSERT_EQ(rig.exec->submit("p",
+                             "phase GO { move forward (3); }\n"
+                             "while W { GO } ensure ()\n"
+                             "start W end")
+                .state,
+            MissionState::Running)
+      << rig.exec->report().diagnostics_text;
+  rig.run(0.5);
+  MissionReport r = rig.exec->report();
+  ASSERT_EQ(r.running.size(), 1u);
+  ASSERT_EQ(r.whiles.size(), 1u);
+  EXPECT_EQ(r.whiles[0], "W");
+  ASSERT_EQ(r.phases.size(), 1u);
+  EXPECT_EQ(r.phases[0], "W/GO");
+}
+
+TEST(Executive, ExecutiveExceptionsBelongToTheRunningMission) {
+  Rig rig;
+  ASSERT_EQ(rig.exec->submit("m", "start move forward (10) end").state, MissionState::Running);
+  rig.step();
+  rig.exec->raise(ExceptionKind::RuntimeError, "executive/Pose", "sensor 'Pose' is stale",
+                  {{"silent", 1.5}});
+  rig.step();
+  ASSERT_EQ(rig.exec->missionExceptions().size(), 1u);
+  EXPECT_EQ(rig.exec->missionExceptions()[0].source, "executive/Pose");
+  EXPECT_EQ(rig.exec->report().exceptions, 1u);
+  EXPECT_EQ(rig.count("\"event\":\"exception\",\"mission_id\":1"), 1u);
+}
+
+TEST(Executive, AMissionNeedingARepresentationTheRobotLacksIsRejected) {
+  Rig rig;
+  // A representation the robot does not have.
+  MissionReport r = rig.exec->submit("m", "start move forward (A) end");
+  EXPECT_EQ(r.state, MissionState::Rejected);
+  EXPECT_EQ(rig.exec->report().state, MissionState::Rejected);
+}
+
+}  // namespace
+
+#include "sstar_mission/watchdog.h"
+
+namespace {
+
+TEST(SensorWatchdog, ASensorGoesStaleWhenSilentAndFreshWithItsNextMessage) {
+  using sstar::mission::SensorWatchdog;
+  SensorWatchdog w;
+  w.watch("Pose", seconds(1.0), seconds(10));
+  w.watch("Camera", Duration(0), seconds(10));  // not watched
+  EXPECT_TRUE(w.check(seconds(10.9)).empty());
+  w.fed("Pose", seconds(10.5));
+  EXPECT_TRUE(w.check(seconds(11.4)).empty());
+  auto c = w.check(seconds(11.6));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].name, "Pose");
+  EXPECT_TRUE(c[0].stale);
+  EXPECT_EQ(c[0].silent, seconds(1.1));
+  EXPECT_TRUE(w.anyStale());
+  EXPECT_TRUE(w.check(seconds(20)).empty());  // reported once
+  w.fed("Pose", seconds(20.1));
+  EXPECT_FALSE(w.anyStale());
+  c = w.check(seconds(20.2));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_FALSE(c[0].stale);
+  EXPECT_EQ(w.staleSensors(), std::vector<std::string>{});
+  w.fed("Unknown", seconds(21));  // ignored
+}
+
+}  // namespace

@@ -1,0 +1,267 @@
+// The standard robot behaviours (robot.h) on a manual clock, with a
+// kinematic rover that the test steps: the locomotor's sum moves the pose,
+// the mast follows its target at a fixed speed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sstar_mission/compile.h"
+#include "sstar_mission/netplan.h"
+#include "sstar_mission/robot.h"
+
+namespace {
+
+using namespace sstar;
+using namespace sstar::robot;
+
+struct FakeRover {
+  explicit FakeRover(unsigned workers = 2) {
+    registerRobotBehaviours(registry);
+    NetworkOptions o;
+    o.clock = clock;
+    o.registry = &registry;
+    o.workers = workers;
+    net = std::make_unique<Network>(o);
+    reps = addRobotRepresentations(*net);
+  }
+  /// Steps the world by dt after letting the network settle.
+  void step(double dt = 0.01) {
+    net->runFor(seconds(dt));
+    const Velocity v = reps.locomotor->get();
+    Pose2D p = reps.pose->get();
+    p.theta = std::remainder(p.theta + v.turn_rate * dt, 2 * M_PI);
+    p.x += v.speed * std::cos(p.theta) * dt;
+    p.y += v.speed * std::sin(p.theta) * dt;
+    p.speed = v.speed;
+    p.turn_rate = v.turn_rate;
+    distance += std::abs(v.speed) * dt;
+    reps.pose->set(p, "world", clock->now());
+    // The mast moves at 0.5 m/s and 1 rad/s towards its target.
+    const MastTarget t = reps.mast->get();
+    MastState s = reps.mast_state->get();
+    auto follow = [&](double& x, double goal, double rate) {
+      const double d = goal - x;
+      x = std::abs(d) <= rate * dt ? goal : x + std::copysign(rate * dt, d);
+    };
+    follow(s.height, t.height, 0.5);
+    follow(s.yaw, t.yaw, 1.0);
+    follow(s.pitch, t.pitch, 1.0);
+    follow(s.roll, t.roll, 1.0);
+    s.busy = s.height != t.height || s.yaw != t.yaw || s.pitch != t.pitch || s.roll != t.roll;
+    s.known = true;
+    reps.mast_state->set(s, "world", clock->now());
+  }
+  /// Steps until `inst` has ended or `limit` seconds have passed.
+  bool runUntilEnded(BehaviourInstance& inst, double limit) {
+    for (double t = 0; t < limit; t += 0.01) {
+      if (inst.status().ended()) return true;
+      step();
+    }
+    return inst.status().ended();
+  }
+  BehaviourInstance& add(const std::string& type, std::vector<std::optional<double>> numbers = {},
+                         const std::string& id = "") {
+    InstanceConfig c;
+    c.id = id.empty() ? type : id;
+    c.numbers = std::move(numbers);
+    return net->addInstance(type, std::move(c));
+  }
+
+  BehaviourRegistry registry;
+  std::shared_ptr<ManualClock> clock = std::make_shared<ManualClock>();
+  std::unique_ptr<Network> net;
+  RobotRepresentations reps;
+  double distance = 0;
+};
+
+TEST(Robot, MoveForwardDrivesTheDistanceOnOdometryAndStops) {
+  FakeRover r;
+  auto& move = r.add("MoveForward", {1.5});
+  r.net->activate(move);
+  ASSERT_TRUE(r.runUntilEnded(move, 20));
+  EXPECT_EQ(move.status().lifecycle, BehaviourState::Succeeded);
+  EXPECT_NEAR(r.reps.pose->get().x, 1.5, 0.02);
+  EXPECT_NEAR(r.reps.pose->get().y, 0.0, 1e-9);
+  // Its contribution is taken back: nothing drives the rover any more.
+  EXPECT_EQ(r.reps.locomotor->get().speed, 0.0);
+  EXPECT_EQ(r.reps.locomotor->contributors(), 0u);
+}
+
+TEST(Robot, MoveForwardBackwardsAndAtItsOwnSpeed) {
+  FakeRover r;
+  auto& move = r.add("MoveForward", {-0.5, 0.1});
+  r.net->activate(move);
+  r.step();
+  r.step();
+  EXPECT_NEAR(r.reps.locomotor->get().speed, -0.1, 1e-12);
+  ASSERT_TRUE(r.runUntilEnded(move, 20));
+  EXPECT_NEAR(r.reps.pose->get().x, -0.5, 0.01);
+}
+
+TEST(Robot, TurnTurnsByTheAngleAcrossPi) {
+  FakeRover r;
+  Pose2D start;
+  start.theta = 3.0;  // the turn crosses +pi
+  r.reps.pose->set(start, "world", r.clock->now());
+  auto& turn = r.add("Turn", {M_PI / 2});
+  r.net->activate(turn);
+  ASSERT_TRUE(r.runUntilEnded(turn, 20));
+  EXPECT_NEAR(std::remainder(r.reps.pose->get().theta - (3.0 + M_PI / 2), 2 * M_PI), 0.0, 0.02);
+  EXPECT_EQ(r.reps.locomotor->get().turn_rate, 0.0);
+
+  auto& back = r.add("Turn", {-M_PI}, "back");
+  r.net->activate(back);
+  ASSERT_TRUE(r.runUntilEnded(back, 20));
+  EXPECT_NEAR(std::remainder(r.reps.pose->get().theta - (3.0 - M_PI / 2), 2 * M_PI), 0.0, 0.02);
+}
+
+TEST(Robot, CollideTakesOverFromMoveForwardWhichResumesAndFinishes) {
+  FakeRover r;
+  auto& collide = r.add("Collide");
+  auto& move = r.add("MoveForward", {2.0});
+  r.net->start();  // arms Collide
+  r.net->activate(move);
+  for (int i = 0; i < 100; ++i) r.step();  // 1 s: driving forward
+  EXPECT_GT(r.reps.locomotor->get().speed, 0.0);
+  EXPECT_EQ(collide.state(), BehaviourState::Active);
+
+  Contact c;
+  c.contact = true;
+  c.bumps = 1;
+  r.reps.collision->set(c, "world", r.clock->now());
+  r.step();
+  EXPECT_EQ(collide.state(), BehaviourState::Running);
+  EXPECT_EQ(move.state(), BehaviourState::Inhibited);
+  // Only Collide drives now: backwards.
+  EXPECT_LT(r.reps.locomotor->get().speed, 0.0);
+  r.reps.collision->set(Contact{false, 1, {}}, "world", r.clock->now());
+  // A reactive instance is re-armed the moment it ends: its activation count tells.
+  const uint32_t activations = collide.status().activations;
+  for (int i = 0; i < 500 && collide.status().activations == activations; ++i) r.step();
+  ASSERT_EQ(collide.status().activations, activations + 1);
+  r.step();
+  // Re-armed, and the inhibition it held is gone.
+  EXPECT_EQ(collide.state(), BehaviourState::Active);
+  EXPECT_EQ(move.status().inhibitions, 0u);
+  EXPECT_EQ(move.state(), BehaviourState::Running);
+  ASSERT_TRUE(r.runUntilEnded(move, 30));
+  const Pose2D p = r.reps.pose->get();
+  // Two metres from where it started (MoveForward measures from its start).
+  EXPECT_GT(std::hypot(p.x, p.y), 1.95);
+}
+
+TEST(Robot, ReleasingTheBumperDoesNotStartCollide) {
+  FakeRover r;
+  auto& collide = r.add("Collide");
+  r.net->start();
+  r.reps.collision->set(Contact{false, 0, {}}, "world", r.clock->now());
+  r.step();
+  EXPECT_EQ(collide.state(), BehaviourState::Active);
+}
+
+TEST(Robot, MastBehavioursReachTheirTargetsAndTurnsAddUp) {
+  FakeRover r;
+  auto& raise = r.add("RaiseMast");
+  r.net->activate(raise);
+  ASSERT_TRUE(r.runUntilEnded(raise, 10));
+  EXPECT_NEAR(r.reps.mast_state->get().height, 0.35, 1e-9);
+  for (int k = 0; k < 2; ++k) {
+    auto& turn = r.add("TurnCamera", {M_PI / 4}, "turn" + std::to_string(k));
+    r.net->activate(turn);
+    ASSERT_TRUE(r.runUntilEnded(turn, 10));
+  }
+  EXPECT_NEAR(r.reps.mast->get().yaw, M_PI / 2, 1e-12);
+  EXPECT_NEAR(r.reps.mast_state->get().yaw, M_PI / 2, 1e-9);
+  EXPECT_NEAR(r.reps.mast->get().height, 0.35, 1e-12);  // a turn keeps the height
+  auto& lower = r.add("LowerMast");
+  r.net->activate(lower);
+  ASSERT_TRUE(r.runUntilEnded(lower, 10));
+  EXPECT_EQ(r.reps.mast_state->get().height, 0.0);
+}
+
+TEST(Robot, AMastCommandStoppedShortByALimitStillEnds) {
+  FakeRover r;
+  auto& raise = r.add("RaiseMast", {0.35});
+  r.net->activate(raise);
+  // A mast that stops at 0.2 m (a joint limit): the behaviour ends once the
+  // mast is idle, half a second after the command.
+  for (int i = 0; i < 300 && !raise.status().ended(); ++i) {
+    r.net->runFor(seconds(0.01));
+    MastState s = r.reps.mast_state->get();
+    s.height = std::min(0.2, s.height + 0.005);
+    s.busy = s.height < 0.2;
+    s.known = true;
+    r.reps.mast_state->set(s, "world", r.clock->now());
+  }
+  EXPECT_TRUE(raise.status().ended());
+}
+
+TEST(Robot, WanderDrivesAndTurnsAwayFromObstaclesAhead) {
+  FakeRover r;
+  auto& wander = r.add("Wander");
+  r.net->start();
+  Proximity open;
+  open.readings = {{"front", 0, 3.0, 0.05, 3}, {"left", M_PI / 2, 3.0, 0.05, 3},
+                   {"right", -M_PI / 2, 3.0, 0.05, 3}};
+  open.min_range = 3.0;
+  r.reps.proximity->set(open, "world", r.clock->now());
+  r.step();
+  EXPECT_EQ(wander.state(), BehaviourState::Running);
+  EXPECT_NEAR(r.reps.locomotor->get().speed, 0.3, 1e-12);
+  EXPECT_EQ(r.reps.locomotor->get().turn_rate, 0.0);
+  Proximity blocked = open;
+  blocked.readings[0].range = 0.4;  // ahead
+  blocked.readings[2].range = 1.0;  // the right is nearer than the left
+  r.reps.proximity->set(blocked, "world", r.clock->now());
+  r.step();
+  EXPECT_LT(r.reps.locomotor->get().speed, 0.3);
+  EXPECT_GT(r.reps.locomotor->get().turn_rate, 0.0);  // turns left
+}
+
+TEST(Robot, WaitEndsAfterItsTime) {
+  FakeRover r;
+  auto& wait = r.add("Wait", {2.0});
+  r.net->activate(wait);
+  r.net->runFor(seconds(1.9));
+  EXPECT_FALSE(wait.status().ended());
+  r.net->runFor(seconds(0.2));
+  EXPECT_TRUE(wait.status().ended());
+}
+
+TEST(Robot, ProximityNearestWithinAnArc) {
+  Proximity p;
+  p.readings = {{"a", 0, 1.0, 0, 3}, {"b", M_PI, 0.5, 0, 3}, {"c", -3.0, 0.7, 0, 3}};
+  EXPECT_EQ(p.nearestWithin(0, 0.1), 1.0);
+  EXPECT_EQ(p.nearestWithin(M_PI, 0.2), 0.5);  // b, and c is 0.14 rad from -pi
+  EXPECT_EQ(p.nearestWithin(-M_PI + 0.3, 0.2), 0.7);
+  EXPECT_TRUE(std::isinf(p.nearestWithin(M_PI / 2, 0.1)));
+}
+
+TEST(Robot, CatalogHasTheRobotAndAMissionCompilesWithUnitsAgainstIt) {
+  FakeRover r;
+  mission::Catalog catalog = mission::Catalog::fromRegistry(r.registry);
+  addRobotToCatalog(catalog);
+  ASSERT_NE(catalog.findRepresentation("Locomotor"), nullptr);
+  EXPECT_EQ(catalog.findRepresentation("Locomotor")->role, mission::RepresentationRole::Actuator);
+  EXPECT_EQ(catalog.findRepresentation("CollisionSensor")->role, mission::RepresentationRole::Sensor);
+  ASSERT_NE(catalog.findSymbol("MIN_PROXIMITY"), nullptr);
+  // `turn (90)` is 90 degrees; `move forward (50cm)` is half a metre;
+  // `turn ()` takes the manifest's default of 90 degrees.
+  mission::SourceFile src("m.sstar", "start move forward (50cm); turn (90); turn () end");
+  mission::Diagnostics diags(src);
+  auto compiled = mission::compileMission(src, catalog, diags);
+  ASSERT_TRUE(compiled.ok) << diags.rendered();
+  mission::PlanOptions po;
+  po.supporting = false;
+  po.default_behaviour = "-";
+  auto plan = mission::planNetwork(compiled.graph, catalog, po);
+  auto made = mission::instantiate(std::move(plan), *r.net);
+  ASSERT_NE(made.start, nullptr);
+  r.net->activate(*made.start);
+  ASSERT_TRUE(r.runUntilEnded(*made.end, 60));
+  const Pose2D p = r.reps.pose->get();
+  EXPECT_NEAR(p.x, 0.5, 0.02);
+  EXPECT_NEAR(std::remainder(p.theta - M_PI, 2 * M_PI), 0.0, 0.04);
+}
+
+}  // namespace
