@@ -141,7 +141,8 @@ void TimerService::cancel(GroupId group) {
   std::unique_lock<std::mutex> lock(lock_);
   cancelled_.push_back(group);
   auto mine = [group](const Entry& e) { return e.group == group; };
-  auto kept = std::stable_partition(heap_.begin(), heap_.end(), [&](const Entry& e) { return !mine(e); });
+  auto kept =
+      std::stable_partition(heap_.begin(), heap_.end(), [&](const Entry& e) { return !mine(e); });
   if (kept != heap_.end()) {
     dropped.assign(std::make_move_iterator(kept), std::make_move_iterator(heap_.end()));
     heap_.erase(kept, heap_.end());
@@ -883,8 +884,8 @@ void Network::removeGroup(GroupId id) {
         if (!b.rep || typeid(*b.rep) != typeid(detail::OwnNumber)) continue;
         const std::string& name = b.rep->name();
         // Its own ("<id>.<param>"), not another instance's bound to a slot.
-        if (name.size() <= inst->id().size() || name.compare(0, inst->id().size(), inst->id()) != 0 ||
-            name[inst->id().size()] != '.')
+        if (name.size() <= inst->id().size() ||
+            name.compare(0, inst->id().size(), inst->id()) != 0 || name[inst->id().size()] != '.')
           continue;
         const std::shared_ptr<Representation>* r = rt.reps_.find(name);
         if (r == nullptr || r->get() != b.rep.get()) continue;
@@ -892,8 +893,7 @@ void Network::removeGroup(GroupId id) {
         rt.reps_.erase(name);
       }
       auto known = rt.by_manifest_.find(&inst->manifest_);
-      if (known != rt.by_manifest_.end() &&
-          (lists.empty() || lists.back() != known->second))
+      if (known != rt.by_manifest_.end() && (lists.empty() || lists.back() != known->second))
         lists.push_back(known->second);
     }
     std::sort(lists.begin(), lists.end());

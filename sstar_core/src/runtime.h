@@ -396,12 +396,12 @@ class TimerService {
   std::atomic<uint64_t>& errors_;
   std::mutex lock_;
   std::condition_variable cv_;
-  std::condition_variable done_cv_;     // a callback returned (for cancel)
-  std::vector<Entry> heap_;             // a min-heap (std::greater) by deadline, then seq
-  std::vector<Entry> batch_;            // the due entries being fired
-  std::vector<GroupId> cancelled_;      // groups being removed
-  int64_t running_ = -1;                // the group of the callback running, -1 = none
-  int cancelling_ = 0;                  // threads waiting in cancel()
+  std::condition_variable done_cv_;  // a callback returned (for cancel)
+  std::vector<Entry> heap_;          // a min-heap (std::greater) by deadline, then seq
+  std::vector<Entry> batch_;         // the due entries being fired
+  std::vector<GroupId> cancelled_;   // groups being removed
+  int64_t running_ = -1;             // the group of the callback running, -1 = none
+  int cancelling_ = 0;               // threads waiting in cancel()
   uint64_t seq_ = 0;
   int firing_ = 0;
   bool stop_ = false;

@@ -313,7 +313,8 @@ TEST(Groups, InhibitionsReleasedAndDropped) {
 // 3: the mission's fusing contributions are retracted.
 TEST(Groups, FusingContributionsRetracted) {
   GroupFixture f;
-  auto speed = std::dynamic_pointer_cast<FusingRepresentation<double>>(f.net->representation("Speed"));
+  auto speed =
+      std::dynamic_pointer_cast<FusingRepresentation<double>>(f.net->representation("Speed"));
   ASSERT_TRUE(speed);
   auto& p0 = f.add("Pusher", "P0");
   GroupId g = f.net->addGroup();

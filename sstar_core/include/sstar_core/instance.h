@@ -117,8 +117,7 @@ class BehaviourInstance final : private detail::Task {
   /// Takes the label and incompatible lists from `*movable` (which is `&cfg`)
   /// when it is non-null, else copies them from `cfg`. The network sets pure_.
   BehaviourInstance(detail::Runtime& rt, detail::Group& group, const BehaviourManifest& manifest,
-                    std::string id,
-                    std::vector<Binding> inputs, std::vector<Binding> outputs,
+                    std::string id, std::vector<Binding> inputs, std::vector<Binding> outputs,
                     const InstanceConfig& cfg, InstanceConfig* movable);
 
   /// Registers the trigger daemons (once the network has registered the instance).
