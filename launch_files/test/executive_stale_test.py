@@ -10,16 +10,7 @@ import rostest
 from geometry_msgs.msg import Twist
 from sstar_msgs.msg import ExceptionRecord, MissionStatus
 from std_msgs.msg import String
-
-
-def wait_for(predicate, timeout=60.0):
-    """Waits (wall time) until predicate() holds; returns whether it did."""
-    end = time.time() + timeout
-    while time.time() < end and not rospy.is_shutdown():
-        if predicate():
-            return True
-        time.sleep(0.02)
-    return predicate()
+from wait_util import wait_for
 
 
 class ExecutiveStaleTest(unittest.TestCase):

@@ -6,7 +6,6 @@ import json
 import math
 import subprocess
 import tempfile
-import time
 import unittest
 
 import actionlib
@@ -16,16 +15,7 @@ from nav_msgs.msg import Odometry
 from sstar_msgs.msg import (BehaviourStatus, BehaviourStatusArray, ExecuteMissionAction, ExecuteMissionGoal,
                             MissionStatus, RepresentationState, TraceEvent)
 from std_msgs.msg import String
-
-
-def wait_for(predicate, timeout=90.0):
-    """Waits (wall time) until predicate() holds; returns whether it did."""
-    end = time.time() + timeout
-    while time.time() < end and not rospy.is_shutdown():
-        if predicate():
-            return True
-        time.sleep(0.02)
-    return predicate()
+from wait_util import wait_for
 
 
 class ExecutiveTest(unittest.TestCase):

@@ -14,63 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "../test/rover_parts.h"
+
 namespace sstar::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-Eigen::Isometry3d at(double x, double y, double z, double roll = 0, double pitch = 0,
-                     double yaw = 0) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(x, y, z);
-  t.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
-  return t;
-}
-
-RobotPart part(RobotPart::Kind kind, const std::string& name, const Eigen::Vector3d& size, double r,
-               double l, const Eigen::Isometry3d& pose, bool bumper = false) {
-  RobotPart p;
-  p.kind = kind;
-  p.name = name;
-  p.size = size;
-  p.radius = r;
-  p.length = l;
-  p.pose = pose;
-  p.bumper = bumper;
-  return p;
-}
-
-// The collision elements of sstar_rover.urdf in base_footprint (mast retracted).
-std::vector<RobotPart> rover() {
-  using K = RobotPart::Kind;
-  const double bl = 0.08;
-  const Eigen::Vector3d none = Eigen::Vector3d::Zero();
-  std::vector<RobotPart> p;
-  p.push_back(part(K::kBox, "base_link", {0.4, 0.3, 0.15}, 0, 0, at(-0.05, 0, bl + 0.035)));
-  p.push_back(part(K::kCylinder, "left_wheel_link", none, 0.08, 0.04, at(0, 0.18, bl, kPi / 2)));
-  p.push_back(part(K::kCylinder, "right_wheel_link", none, 0.08, 0.04, at(0, -0.18, bl, kPi / 2)));
-  p.push_back(part(K::kSphere, "caster_link", none, 0.03, 0, at(-0.2, 0, bl - 0.05)));
-  p.push_back(part(K::kBox, "bumper_front", {0.01, 0.44, 0.06}, 0, 0, at(0.155, 0, bl), true));
-  p.push_back(part(K::kBox, "bumper_rear", {0.01, 0.44, 0.06}, 0, 0, at(-0.255, 0, bl), true));
-  p.push_back(part(K::kBox, "bumper_left", {0.4, 0.01, 0.06}, 0, 0, at(-0.05, 0.215, bl), true));
-  p.push_back(part(K::kBox, "bumper_right", {0.4, 0.01, 0.06}, 0, 0, at(-0.05, -0.215, bl), true));
-  const double sx[8] = {0.15, 0.1, -0.05, -0.2, -0.25, -0.2, -0.05, 0.1};
-  const double sy[8] = {0, 0.15, 0.15, 0.15, 0, -0.15, -0.15, -0.15};
-  for (int i = 0; i < 8; ++i)
-    p.push_back(part(K::kCylinder, "sonar_" + std::to_string(i), none, 0.02, 0.015,
-                     at(sx[i], sy[i], bl + 0.09, 0, 0, i * kPi / 4) * at(0, 0, 0, 0, kPi / 2, 0)));
-  p.push_back(part(K::kCylinder, "mast_base_link", none, 0.025, 0.45, at(0.05, 0, bl + 0.215)));
-  return p;
-}
+using namespace fixtures;  // at, rover, sonarPose (sstar_sim/test/rover_parts.h)
 
 std::vector<SonarSpec> sonars() {
-  const double sx[8] = {0.15, 0.1, -0.05, -0.2, -0.25, -0.2, -0.05, 0.1};
-  const double sy[8] = {0, 0.15, 0.15, 0.15, 0, -0.15, -0.15, -0.15};
   std::vector<SonarSpec> s(8);
-  for (int i = 0; i < 8; ++i) s[i].pose = at(sx[i], sy[i], 0.17, 0, 0, i * kPi / 4);
+  for (int i = 0; i < 8; ++i) s[i].pose = sonarPose(i);
   for (auto& x : s) x.noise_stddev = 0.01;
   return s;
 }
@@ -127,6 +80,28 @@ std::vector<PlanarPose> wander(const World& w, int steps) {
   return out;
 }
 
+// A rover in the cluttered arena, with the path of a wander through it.
+struct ClutterWander {
+  World world = load("cluttered.world.yaml");
+  std::vector<PlanarPose> path = wander(world, 5000);
+  CollisionWorld cw{world};
+  int id = cw.addRobot(rover());
+  size_t i = 0;
+  /// Moves the rover to the path's next pose (setRobotPose: no motion check).
+  void placeNext() {
+    cw.setRobotPose(id, path[i].x, path[i].y, path[i].yaw);
+    if (++i >= path.size()) i = 0;
+  }
+};
+
+// A rover driven from (4, -2) into the arena's wall until it is blocked.
+int pressedAgainstWall(CollisionWorld& cw) {
+  const int id = cw.addRobot(rover(), "r", {4.0, -2.0, 0});
+  while (cw.moveRobot(id, {cw.robotPose(id).x + 0.01, -2.0, 0}) >= 1.0) {
+  }
+  return id;
+}
+
 // --- single queries -------------------------------------------------------
 
 void BM_MotionOpen(benchmark::State& state) {
@@ -139,16 +114,10 @@ BENCHMARK(BM_MotionOpen);
 
 // Along a wander through the cluttered arena: near misses all the time.
 void BM_MotionClutter(benchmark::State& state) {
-  const World w = load("cluttered.world.yaml");
-  const std::vector<PlanarPose> path = wander(w, 5000);
-  CollisionWorld cw(w);
-  const int id = cw.addRobot(rover());
-  size_t i = 0;
+  ClutterWander c;
   for (auto _ : state) {
-    const PlanarPose& a = path[i];
-    const PlanarPose& b = path[i + 1];
-    benchmark::DoNotOptimize(cw.freeFraction(id, a, b));
-    if (++i + 1 >= path.size()) i = 0;
+    benchmark::DoNotOptimize(c.cw.freeFraction(c.id, c.path[c.i], c.path[c.i + 1]));
+    if (++c.i + 1 >= c.path.size()) c.i = 0;
   }
 }
 BENCHMARK(BM_MotionClutter);
@@ -156,9 +125,7 @@ BENCHMARK(BM_MotionClutter);
 // Pressed against a wall, pushing on (blocked) and sliding along it.
 void BM_MotionAgainstWall(benchmark::State& state) {
   CollisionWorld cw(load("cluttered.world.yaml"));
-  const int id = cw.addRobot(rover(), "r", {4.0, -2.0, 0});
-  while (cw.moveRobot(id, {cw.robotPose(id).x + 0.01, -2.0, 0}) >= 1.0) {
-  }
+  const int id = pressedAgainstWall(cw);
   const PlanarPose p = cw.robotPose(id);
   const PlanarPose push{p.x + 0.005, p.y, p.yaw}, slide{p.x, p.y + 0.005, p.yaw};
   bool flip = false;
@@ -179,29 +146,17 @@ BENCHMARK(BM_BumpersOpen);
 // setRobotPose alone, then with the bumper check, along a wander through
 // clutter (the difference is the bumper check).
 void BM_PlaceClutter(benchmark::State& state) {
-  const World w = load("cluttered.world.yaml");
-  const std::vector<PlanarPose> path = wander(w, 5000);
-  CollisionWorld cw(w);
-  const int id = cw.addRobot(rover());
-  size_t i = 0;
-  for (auto _ : state) {
-    cw.setRobotPose(id, path[i].x, path[i].y, path[i].yaw);
-    if (++i >= path.size()) i = 0;
-  }
+  ClutterWander c;
+  for (auto _ : state) c.placeNext();
 }
 BENCHMARK(BM_PlaceClutter);
 
 void BM_PlaceAndBumpersClutter(benchmark::State& state) {
-  const World w = load("cluttered.world.yaml");
-  const std::vector<PlanarPose> path = wander(w, 5000);
-  CollisionWorld cw(w);
-  const int id = cw.addRobot(rover());
-  size_t i = 0;
+  ClutterWander c;
   uint64_t touching = 0;
   for (auto _ : state) {
-    cw.setRobotPose(id, path[i].x, path[i].y, path[i].yaw);
-    touching += cw.bumperContacts(id) != 0;
-    if (++i >= path.size()) i = 0;
+    c.placeNext();
+    touching += c.cw.bumperContacts(c.id) != 0;
   }
   state.counters["touching_frac"] =
       static_cast<double>(touching) / static_cast<double>(state.iterations());
@@ -210,9 +165,7 @@ BENCHMARK(BM_PlaceAndBumpersClutter);
 
 void BM_BumpersAgainstWall(benchmark::State& state) {
   CollisionWorld cw(load("cluttered.world.yaml"));
-  const int id = cw.addRobot(rover(), "r", {4.0, -2.0, 0});
-  while (cw.moveRobot(id, {cw.robotPose(id).x + 0.01, -2.0, 0}) >= 1.0) {
-  }
+  const int id = pressedAgainstWall(cw);
   for (auto _ : state) benchmark::DoNotOptimize(cw.bumperContacts(id));
 }
 BENCHMARK(BM_BumpersAgainstWall);
@@ -242,21 +195,14 @@ BENCHMARK(BM_SonarWall);
 
 // All eight cones in turn along a wander through clutter.
 void BM_SonarClutter(benchmark::State& state) {
-  const World w = load("cluttered.world.yaml");
-  const std::vector<PlanarPose> path = wander(w, 5000);
-  CollisionWorld cw(w);
-  const int id = cw.addRobot(rover());
+  ClutterWander c;
   const std::vector<SonarSpec> s = sonars();
   std::mt19937_64 rng(1);
-  size_t i = 0;
   int k = 0;
   uint64_t heard = 0;
   for (auto _ : state) {
-    if (k == 0) {  // a new pose every 8 cones (one setRobotPose, ~0.3 us, in 8 iterations)
-      cw.setRobotPose(id, path[i].x, path[i].y, path[i].yaw);
-      if (++i >= path.size()) i = 0;
-    }
-    heard += std::isfinite(cw.sonarRange(id, s[k], rng));
+    if (k == 0) c.placeNext();  // a new pose every 8 cones (one setRobotPose, ~0.3 us, in 8 iterations)
+    heard += std::isfinite(c.cw.sonarRange(c.id, s[k], rng));
     k = (k + 1) & 7;
   }
   state.counters["heard_frac"] =

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <set>
-#include <sstream>
 #include <unordered_set>
 
 #include "sstar_core/completion.h"
@@ -44,7 +43,9 @@ struct Executive::Mission {
   std::vector<ir::NodeId> behaviour_nodes;     ///< their graph nodes
   BehaviourInstance* start = nullptr;
   BehaviourInstance* end = nullptr;
-  std::unordered_set<std::string> ids;  ///< every instance of the group
+  /// Every instance id of the group: the stops that removing it makes are
+  /// delivered after its instances are gone, and still are this mission's.
+  std::unordered_set<std::string> ids;
 };
 
 namespace {
@@ -56,7 +57,7 @@ std::vector<DiagnosticLine> flatten(const SourceFile& source, const Diagnostics&
     l.severity = d.severity;
     l.file = source.name();
     l.message = d.message;
-    if (!source.text().empty() || d.span.begin > 0) {
+    if (!source.text().empty()) {  // an empty mission has no line to point at
       const LineCol lc = source.lineCol(d.span.begin);
       l.line = lc.line;
       l.column = lc.column;
@@ -303,12 +304,15 @@ void Executive::poll() {
   if (!mission_ || mission_->report.state != MissionState::Running || mission_->end == nullptr)
     return;
   if (!mission_->end->status().ended()) return;
-  bool failed = false;
-  for (BehaviourInstance* b : mission_->behaviours)
-    failed = failed || b->status().lifecycle == BehaviourState::Failed;
   // Counted before the group goes.
-  const MissionReport before = report();
-  mission_->report.instances_ended = before.instances_ended;
+  bool failed = false;
+  uint32_t ended = 0;
+  for (BehaviourInstance* b : mission_->behaviours) {
+    const BehaviourStatus s = b->status();
+    ended += s.ended() ? 1 : 0;
+    failed = failed || s.lifecycle == BehaviourState::Failed;
+  }
+  mission_->report.instances_ended = ended;
   finish(failed ? MissionState::Failed : MissionState::Succeeded,
          failed ? "a behaviour failed" : "");
 }

@@ -163,6 +163,14 @@ sstar_msgs::MissionStatus toMsg(const MissionReport& r, const ros::Time& now) {
   return m;
 }
 
+/// ROS time without use_sim_time (the system clock): an internal clock, so
+/// the network's timers sleep until their deadlines.
+class RosWallClock final : public sstar::Clock {
+ public:
+  sstar::Time now() const override { return fromRos(ros::Time::now()); }
+  bool external() const override { return false; }
+};
+
 /// Sets a flag when its representation changes (the mirror publishes it later).
 class DirtyWatcher final : public sstar::Watcher {
  public:
@@ -187,15 +195,16 @@ class ExecutiveNode {
  public:
   ExecutiveNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_), action_(nh_, "execute_mission", false) {
-    const ros::Time now0 = ros::Time::now();
-    clock_ = std::make_shared<sstar::ManualClock>(fromRos(now0));
     if (ros::Time::isSimTime()) {
+      // Simulated time moves only with /clock: the network's clock is set
+      // from every message (its timers wait for it).
+      auto sim = std::make_shared<sstar::ManualClock>(fromRos(ros::Time::now()));
+      sim_clock_ = sim;
+      clock_ = sim;
       clock_sub_ = nh_.subscribe("/clock", 10, &ExecutiveNode::onClock, this,
                                  ros::TransportHints().tcpNoDelay());
     } else {
-      clock_timer_ = nh_.createWallTimer(ros::WallDuration(0.001), [this](const ros::WallTimerEvent&) {
-        syncClock();
-      });
+      clock_ = std::make_shared<RosWallClock>();
     }
 
     std::string trace_path;
@@ -303,8 +312,7 @@ class ExecutiveNode {
   }
 
   // --- time ------------------------------------------------------------------
-  void syncClock() { clock_->set(fromRos(ros::Time::now())); }
-  void onClock(const rosgraph_msgs::Clock& c) { clock_->set(fromRos(c.clock)); }
+  void onClock(const rosgraph_msgs::Clock& c) { sim_clock_->set(fromRos(c.clock)); }
 
   // --- robot binding ---------------------------------------------------------------
   struct SensorBinding {
@@ -471,15 +479,11 @@ class ExecutiveNode {
   }
 
   void fed(const std::string& name) {
-    syncClockFromRos();
     watchdog_.fed(name, clock_->now());
     wall_watchdog_.fed(name, wallNow());
   }
   static sstar::Time wallNow() {
     return sstar::Time(static_cast<int64_t>(ros::WallTime::now().toNSec()));
-  }
-  void syncClockFromRos() {
-    if (!ros::Time::isSimTime()) syncClock();
   }
 
   void onBumpers(const std::string& name, const sstar_msgs::BumperState& m) {
@@ -649,7 +653,6 @@ class ExecutiveNode {
   }
 
   void checkSensors() {
-    syncClockFromRos();
     // Stale in ROS time, or in wall time (the clock stopped with the simulator).
     auto changes = watchdog_.check(clock_->now());
     for (auto& c : wall_watchdog_.check(wallNow())) {
@@ -692,7 +695,6 @@ class ExecutiveNode {
 
   MissionReport submit(const std::string& name, const std::string& text, const std::string& file,
                        bool keep_pseudo, bool from_action) {
-    syncClockFromRos();
     // A goal whose mission is replaced ends preempted.
     // An action goal whose mission this replaces ends (onMission sees its
     // mission preempted).
@@ -933,7 +935,8 @@ class ExecutiveNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   actionlib::SimpleActionServer<sstar_msgs::ExecuteMissionAction> action_;
-  std::shared_ptr<sstar::ManualClock> clock_;
+  std::shared_ptr<sstar::Clock> clock_;
+  std::shared_ptr<sstar::ManualClock> sim_clock_;  ///< clock_, under use_sim_time
   std::ofstream trace_file_;
   std::string base_frame_, odom_frame_;
   std::unique_ptr<Executive> exec_;
@@ -941,7 +944,7 @@ class ExecutiveNode {
 
   ros::Subscriber clock_sub_, mission_sub_;
   std::vector<ros::Subscriber> subs_;
-  ros::WallTimer clock_timer_, poll_timer_, flush_timer_, watchdog_timer_;
+  ros::WallTimer poll_timer_, flush_timer_, watchdog_timer_;
   std::vector<ros::Timer> timers_;
   ros::Publisher mission_status_pub_, exceptions_pub_, trace_pub_, network_state_pub_, markers_pub_;
 

@@ -33,6 +33,31 @@ ParamSpec numberParam(const char* name, const char* unit, double default_in_unit
 SlotSpec locomotorOut() { return SlotSpec{"locomotor", "Locomotor", kLocomotor, false, ""}; }
 SlotSpec mastOut() { return SlotSpec{"mast", "CameraMast", kCameraMast, false, ""}; }
 
+/// A move closed-loop on odometry: the parameters `amount` (how far) and
+/// `rate` (how fast) in that order, the pose as the trigger, the locomotor
+/// as the output; it inhibits Wander.
+BehaviourManifest odometryMove(const char* name, const char* what, ParamSpec amount,
+                               ParamSpec rate) {
+  BehaviourManifest m;
+  m.name = name;
+  m.description = what;
+  m.inputs = {numberSlot(amount.slot.c_str()), numberSlot(rate.slot.c_str()),
+              input("pose", "Pose", kPose, true, "Odometry")};
+  m.outputs = {locomotorOut()};
+  m.params = {std::move(amount), std::move(rate)};
+  m.incompatible = {"Wander"};
+  m.period = seconds(0.1);
+  m.duration_estimate = seconds(10);
+  return m;
+}
+
+/// The rate towards a goal `left` away (in the goal's direction, `sign`):
+/// at most `limit`, slowing down over the last stretch (`gain` per unit
+/// left, so that the end is not overshot), never below `floor`.
+double approach(double sign, double left, double limit, double gain, double floor) {
+  const double r = std::max(floor, std::min(std::abs(limit), gain * left));
+  return sign < 0 ? -r : r;
+}
 
 /// Drives straight for a distance (negative = backwards), closed-loop on the
 /// odometry pose: ends when the rover is that far from where it started.
@@ -41,18 +66,10 @@ class MoveForward final : public PureBehaviour {
   enum In { kDistance, kSpeed, kPoseIn };
   enum Out { kLocomotorOut };
   static BehaviourManifest manifest() {
-    BehaviourManifest m;
-    m.name = "MoveForward";
-    m.description = "Drive straight for a distance (negative = backwards), on odometry";
-    m.inputs = {numberSlot("distance"), numberSlot("speed"),
-                input("pose", "Pose", kPose, true, "Odometry")};
-    m.outputs = {locomotorOut()};
-    m.params = {numberParam("distance", "m", 1.0, "How far"),
-                numberParam("speed", "m/s", 0.3, "The cruise speed")};
-    m.incompatible = {"Wander"};
-    m.period = seconds(0.1);
-    m.duration_estimate = seconds(10);
-    return m;
+    return odometryMove("MoveForward",
+                        "Drive straight for a distance (negative = backwards), on odometry",
+                        numberParam("distance", "m", 1.0, "How far"),
+                        numberParam("speed", "m/s", 0.3, "The cruise speed"));
   }
   explicit MoveForward(const InstanceConfig&) {}
   CycleResult cycle(CycleContext& ctx) override {
@@ -65,9 +82,8 @@ class MoveForward final : public PureBehaviour {
     const double travelled = std::hypot(pose.x - x0_, pose.y - y0_);
     const double left = std::abs(goal) - travelled;
     if (left <= 0.005) return CycleResult::Succeeded;  // the runtime retracts the drive
-    // Slow down over the last stretch so that the end is not overshot.
-    const double speed = std::max(0.03, std::min(std::abs(ctx.number(kSpeed)), 1.5 * left));
-    ctx.contribute(kLocomotorOut, Velocity{goal < 0 ? -speed : speed, 0.0});
+    ctx.contribute(kLocomotorOut,
+                   Velocity{approach(goal, left, ctx.number(kSpeed), 1.5, 0.03), 0.0});
     return CycleResult::Continue;
   }
 
@@ -81,18 +97,10 @@ class Turn final : public PureBehaviour {
   enum In { kAngle, kRate, kPoseIn };
   enum Out { kLocomotorOut };
   static BehaviourManifest manifest() {
-    BehaviourManifest m;
-    m.name = "Turn";
-    m.description = "Turn in place by an angle (positive = counter-clockwise), on odometry";
-    m.inputs = {numberSlot("angle"), numberSlot("rate"),
-                input("pose", "Pose", kPose, true, "Odometry")};
-    m.outputs = {locomotorOut()};
-    m.params = {numberParam("angle", "deg", 90.0, "How far to turn"),
-                numberParam("rate", "deg/s", 35.0, "The turn rate")};
-    m.incompatible = {"Wander"};
-    m.period = seconds(0.1);
-    m.duration_estimate = seconds(10);
-    return m;
+    return odometryMove("Turn",
+                        "Turn in place by an angle (positive = counter-clockwise), on odometry",
+                        numberParam("angle", "deg", 90.0, "How far to turn"),
+                        numberParam("rate", "deg/s", 35.0, "The turn rate"));
   }
   explicit Turn(const InstanceConfig&) {}
   CycleResult cycle(CycleContext& ctx) override {
@@ -107,8 +115,8 @@ class Turn final : public PureBehaviour {
     last_ = pose.theta;
     const double left = std::abs(goal) - std::abs(turned_);
     if (left <= 0.5 * kDeg) return CycleResult::Succeeded;
-    const double rate = std::max(2 * kDeg, std::min(std::abs(ctx.number(kRate)), 2.0 * left));
-    ctx.contribute(kLocomotorOut, Velocity{0.0, goal < 0 ? -rate : rate});
+    ctx.contribute(kLocomotorOut,
+                   Velocity{0.0, approach(goal, left, ctx.number(kRate), 2.0, 2 * kDeg)});
     return CycleResult::Continue;
   }
 
