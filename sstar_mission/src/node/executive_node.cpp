@@ -11,6 +11,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
 #include <sensor_msgs/Range.h>
 #include <sstar_msgs/BehaviourStatus.h>
 #include <sstar_msgs/BehaviourStatusArray.h>
@@ -29,6 +30,7 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <xmlrpcpp/XmlRpcException.h>
 
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <csignal>
@@ -319,7 +321,12 @@ class ExecutiveNode {
     std::string representation, type;
     std::vector<std::string> topics;
     double stale_after = 1.0;
+    /// joint_states: the joints of the mast's height, roll, pitch and yaw.
+    std::array<std::string, 4> joints{"mast_lift_joint", "mast_roll_joint", "mast_pitch_joint",
+                                      "mast_yaw_joint"};
   };
+  static constexpr const char* kJointKeys[4] = {"height_joint", "roll_joint", "pitch_joint",
+                                                "yaw_joint"};
   struct ActuatorBinding {
     std::string representation, type, topic;
     double rate = 10;
@@ -357,6 +364,9 @@ class ExecutiveNode {
               s.type = static_cast<std::string>(b["type"]);
               s.topics = topicsOf(b);
               if (b.hasMember("stale_after")) s.stale_after = number(b["stale_after"]);
+              for (int j = 0; j < 4; ++j) {
+                if (b.hasMember(kJointKeys[j])) s.joints[j] = static_cast<std::string>(b[kJointKeys[j]]);
+              }
               sensors.push_back(s);
             } else {
               ActuatorBinding a;
@@ -414,6 +424,13 @@ class ExecutiveNode {
         subs_.push_back(nh_.subscribe<nav_msgs::Odometry>(
             s.topics[0], 10,
             [this, name](const nav_msgs::Odometry::ConstPtr& m) { onOdometry(name, *m); }));
+      } else if (s.type == "joint_states") {
+        if (s.representation != robot::kMastState) throw wrong(robot::kMastState);
+        const std::array<std::string, 4> joints = s.joints;
+        subs_.push_back(nh_.subscribe<sensor_msgs::JointState>(
+            s.topics[0], 10, [this, name, joints](const sensor_msgs::JointState::ConstPtr& m) {
+              onJointStates(name, joints, *m);
+            }));
       } else if (s.type == "mast_status") {
         if (s.representation != robot::kMastState) throw wrong(robot::kMastState);
         subs_.push_back(nh_.subscribe<sstar_msgs::MastStatus>(
@@ -433,7 +450,7 @@ class ExecutiveNode {
         }
       } else {
         throw std::runtime_error("unknown sensor binding type '" + s.type +
-                                 "' (bumpers, ranges, odometry, mast_status, stereo)");
+                                 "' (bumpers, ranges, odometry, mast_status, joint_states, stereo)");
       }
       watchdog_.watch(name, sstar::seconds(s.stale_after), now);
       wall_watchdog_.watch(name, s.stale_after > 0 ? sstar::seconds(wall_stale_after_) : sstar::Duration(0),
@@ -554,6 +571,29 @@ class ExecutiveNode {
     s.pitch = m.pitch;
     s.yaw = m.yaw;
     s.busy = m.busy;
+    s.known = true;
+    exec_->robot().mast_state->set(s, "executive", clock_->now());
+  }
+
+  /// The mast's pose from its joints (REP 103: pitch about y, positive =
+  /// looking down, as MastStatus); busy while one of them moves. A message
+  /// without a mast joint (another joint_states publisher) changes nothing.
+  void onJointStates(const std::string& name, const std::array<std::string, 4>& joints,
+                     const sensor_msgs::JointState& m) {
+    robot::MastState s = exec_->robot().mast_state->get();
+    double* fields[4] = {&s.height, &s.roll, &s.pitch, &s.yaw};
+    bool found = false, moving = false;
+    for (size_t i = 0; i < m.name.size() && i < m.position.size(); ++i) {
+      for (int j = 0; j < 4; ++j) {
+        if (m.name[i] != joints[j]) continue;
+        *fields[j] = m.position[i];
+        found = true;
+        moving = moving || (i < m.velocity.size() && std::abs(m.velocity[i]) > 1e-3);
+      }
+    }
+    if (!found) return;
+    fed(name);
+    s.busy = moving;
     s.known = true;
     exec_->robot().mast_state->set(s, "executive", clock_->now());
   }
