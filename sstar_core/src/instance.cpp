@@ -161,6 +161,7 @@ void BehaviourInstance::start(Time t, bool from_task, std::optional<uint32_t> ex
     tr.started = true;
     epoch = ++epoch_;
     inhibitions_due_ = true;
+    first_cycle_due_ = true;
     send = s.inhibitions == 0 || manifest_.prohibits;
     return true;
   });
@@ -374,6 +375,14 @@ void BehaviourInstance::runOnce() {
   status_.locked([&](BehaviourStatus& st) {
     s = st;
     epoch = epoch_;
+    // The activation's wake-up may come after a trigger's (the instance is
+    // Running before start() requests it): whether this is the first cycle
+    // of the activation is first_cycle_due_, not who woke the task.
+    reasons &= ~static_cast<uint32_t>(kWakeActivated);
+    if (first_cycle_due_ && st.lifecycle == BehaviourState::Running) {
+      reasons |= kWakeActivated;
+      first_cycle_due_ = false;
+    }
   });
 
   auto guarded = [&](auto&& call) -> bool {
@@ -427,6 +436,7 @@ void BehaviourInstance::runOnce() {
     status_.locked([&](BehaviourStatus& st) {
       s = st;
       epoch = epoch_;
+      first_cycle_due_ = false;  // this task runs it (kWakeActivated below)
     });
     if (s.lifecycle != BehaviourState::Running || s.inhibitions > 0) return;
     reasons |= kWakeActivated;

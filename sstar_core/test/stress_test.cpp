@@ -86,3 +86,84 @@ TEST(Stress, TenThousandBehavioursRandomInhibition) {
 
 }  // namespace
 }  // namespace sstar_test
+
+namespace sstar_test {
+namespace {
+
+// A triggered behaviour's first cycle after each activation is marked first
+// (CycleContext::firstCycle), even when a trigger wakes it before the
+// activation's own wake-up arrives, and no later cycle is.
+class FirstCycleProbe final : public PureBehaviour {
+ public:
+  static std::atomic<int> firsts, not_first;
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "FirstCycleProbe";
+    m.inputs = {{"input", "", "Input", /*trigger=*/true}};
+    return m;
+  }
+  explicit FirstCycleProbe(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    (ctx.firstCycle() ? firsts : not_first).fetch_add(1);
+    // Two cycles per activation: the first, and one more on a trigger.
+    return ++cycles_ % 2 == 0 ? CycleResult::Succeeded : CycleResult::Continue;
+  }
+
+ private:
+  int cycles_ = 0;
+};
+std::atomic<int> FirstCycleProbe::firsts{0};
+std::atomic<int> FirstCycleProbe::not_first{0};
+
+// Inhibited by the probe: sending hundreds of inhibitions when it starts
+// widens the moment between its start and its activation's wake-up, in
+// which the writer's triggers land.
+class Sink final : public PureBehaviour {
+ public:
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "Sink";
+    m.termination = Termination::Continuous;
+    return m;
+  }
+  explicit Sink(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext&) override { return CycleResult::Continue; }
+};
+
+TEST(Stress, FirstCycleIsMarkedWhateverWakesIt) {
+#ifdef SSTAR_UNDER_TSAN
+  const int kActivations = 100;
+#else
+  const int kActivations = 300;
+#endif
+  BehaviourRegistry registry;
+  registry.add<FirstCycleProbe>();
+  registry.add<Sink>();
+  NetworkOptions o;
+  o.registry = &registry;
+  o.workers = 2;
+  Network net(o);
+  auto input = net.addNumber("Input", 0);
+  for (int i = 0; i < 300; ++i) net.activate(net.addInstance("Sink", InstanceConfig{}));
+  InstanceConfig cfg;
+  cfg.incompatible_types = {"Sink"};
+  BehaviourInstance& probe = net.addInstance("FirstCycleProbe", cfg);
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    double v = 0;
+    while (!stop) input->set(++v, "writer", net.clock().now());
+  });
+  for (int k = 0; k < kActivations; ++k) {
+    net.activate(probe);
+    // Waits for the end (the writer's triggers give the second cycle).
+    while (!probe.status().ended()) std::this_thread::yield();
+    net.waitIdle();
+  }
+  stop = true;
+  writer.join();
+  EXPECT_EQ(FirstCycleProbe::firsts.load(), kActivations);
+  EXPECT_EQ(FirstCycleProbe::not_first.load(), kActivations);
+}
+
+}  // namespace
+}  // namespace sstar_test

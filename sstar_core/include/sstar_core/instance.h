@@ -176,6 +176,7 @@ class BehaviourInstance final : private detail::Task {
   StatusRep status_;
   uint32_t epoch_ = 0;            // guarded by the status lock; bumped at start and end
   bool inhibitions_due_ = false;  // guarded by the status lock: started, inhibitions not yet sent
+  bool first_cycle_due_ = false;  // guarded by the status lock: started, first cycle not yet run
 
   // Inhibitions this instance holds, with the epoch of the activation that
   // sent them; guarded by the network's inhibition lock (taken before any
