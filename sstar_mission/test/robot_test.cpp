@@ -196,6 +196,41 @@ TEST(Robot, AMastCommandStoppedShortByALimitStillEnds) {
   EXPECT_TRUE(raise.status().ended());
 }
 
+// A mast that reports its state but ignores the first `ignored` commands
+// (lost before the robot listened); then it jumps to the target.
+int mastCommandsUntilEnd(FakeRover& r, BehaviourInstance& b, int ignored) {
+  const uint64_t v0 = r.reps.mast->version();
+  for (int i = 0; i < 1000 && !b.status().ended(); ++i) {
+    r.net->runFor(seconds(0.01));
+    MastState s = r.reps.mast_state->get();
+    if (static_cast<int>(r.reps.mast->version() - v0) > ignored) s.height = r.reps.mast->get().height;
+    s.known = true;
+    r.reps.mast_state->set(s, "world", r.clock->now());
+  }
+  return static_cast<int>(r.reps.mast->version() - v0);
+}
+
+TEST(Robot, AMastCommandThatIsLostIsSentAgain) {
+  FakeRover r;
+  auto& raise = r.add("RaiseMast", {0.35});
+  r.net->activate(raise);
+  EXPECT_EQ(mastCommandsUntilEnd(r, raise, 1), 2);
+  EXPECT_EQ(raise.status().lifecycle, BehaviourState::Succeeded);
+  EXPECT_EQ(r.reps.mast_state->get().height, 0.35);
+}
+
+TEST(Robot, AMastThatNeverMovesFailsTheBehaviour) {
+  FakeRover r;
+  auto& raise = r.add("RaiseMast", {0.35});
+  r.net->activate(raise);
+  EXPECT_EQ(mastCommandsUntilEnd(r, raise, 1000), 4);  // the first and three more
+  EXPECT_EQ(raise.status().lifecycle, BehaviourState::Failed);
+  bool said_why = false;
+  for (const auto& e : r.net->exceptions().since(0))
+    said_why = said_why || e.what.find("did not move after 4 commands") != std::string::npos;
+  EXPECT_TRUE(said_why);
+}
+
 TEST(Robot, WanderDrivesAndTurnsAwayFromObstaclesAhead) {
   FakeRover r;
   auto& wander = r.add("Wander");

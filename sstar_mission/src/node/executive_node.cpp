@@ -279,8 +279,19 @@ class ExecutiveNode {
       } else {
         std::stringstream text;
         text << in.rdbuf();
-        std::string name = mission_file.substr(mission_file.find_last_of('/') + 1);
-        submit(name, text.str(), mission_file, false, false);
+        const std::string name = mission_file.substr(mission_file.find_last_of('/') + 1);
+        // Started once every actuator has a listener (a command published
+        // before the robot subscribed would be lost), or after 10 s anyway.
+        const ros::WallTime since = ros::WallTime::now();
+        start_timer_ = nh_.createWallTimer(
+            ros::WallDuration(0.05), [this, name, text = text.str(), mission_file, since](
+                                         const ros::WallTimerEvent&) {
+              const bool heard = actuatorsConnected();
+              if (!heard && ros::WallTime::now() - since < ros::WallDuration(10.0)) return;
+              if (!heard) ROS_WARN("starting %s although an actuator has no subscriber", name.c_str());
+              start_timer_.stop();
+              submit(name, text, mission_file, false, false);
+            });
       }
     }
   }
@@ -493,6 +504,16 @@ class ExecutiveNode {
       mast_watcher_ = std::make_shared<ActuatorWatcher>([this] { sendMast(); });
       r.mast->addWatcher(mast_watcher_);
     }
+  }
+
+  bool actuatorsConnected() const {
+    for (const auto& out : locomotor_out_) {
+      if (out.pub.getNumSubscribers() == 0) return false;
+    }
+    for (const auto& p : mast_pubs_) {
+      if (p.getNumSubscribers() == 0) return false;
+    }
+    return true;
   }
 
   void fed(const std::string& name) {
@@ -984,7 +1005,7 @@ class ExecutiveNode {
 
   ros::Subscriber clock_sub_, mission_sub_;
   std::vector<ros::Subscriber> subs_;
-  ros::WallTimer poll_timer_, flush_timer_, watchdog_timer_;
+  ros::WallTimer start_timer_, poll_timer_, flush_timer_, watchdog_timer_;
   std::vector<ros::Timer> timers_;
   ros::Publisher mission_status_pub_, exceptions_pub_, trace_pub_, network_state_pub_, markers_pub_;
 

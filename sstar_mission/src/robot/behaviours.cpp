@@ -194,24 +194,44 @@ class MastMove : public PureBehaviour {
       target(ctx, *mast, state);
       goal_ = *mast;
       sent_ = ctx.now();
+      start_ = state;
       return CycleResult::Continue;
     }
-    const double off = std::max({std::abs(state.height - goal_.height),
-                                 std::abs(std::remainder(state.yaw - goal_.yaw, 2 * M_PI)),
-                                 std::abs(state.pitch - goal_.pitch),
-                                 std::abs(state.roll - goal_.roll)});
-    if (state.known && !state.busy && off < 0.01) return CycleResult::Succeeded;
-    // Stopped short (a limit clamped the command): done once the mast has
-    // had time to start and is idle again.
+    if (state.known && !state.busy && distance(state, goal_) < kTolerance)
+      return CycleResult::Succeeded;
+    // Idle again after the command, short of the goal: a joint limit clamped
+    // it if the mast moved; if it did not move, the command was lost (sent
+    // before the robot listened) or refused: sent again, a few times.
     const bool fresh = ctx.input(kStateIn).meta().stamp > sent_ + seconds(0.5);
-    if (state.known && !state.busy && fresh) return CycleResult::Succeeded;
+    if (!state.known || state.busy || !fresh) return CycleResult::Continue;
+    if (distance(state, start_) >= kTolerance) return CycleResult::Succeeded;
+    if (ctx.now() - sent_ < seconds(1.0)) return CycleResult::Continue;
+    if (++resent_ > kResends) {
+      // Why, beside the runtime's own behaviour-failed record.
+      ctx.raise(ExceptionKind::RuntimeError,
+                "the mast did not move after " + std::to_string(kResends + 1) + " commands");
+      return CycleResult::Failed;
+    }
+    ctx.set(kMastOut, goal_);
+    sent_ = ctx.now();
     return CycleResult::Continue;
   }
 
  protected:
+  static constexpr double kTolerance = 0.01;  // m or rad
+  static constexpr int kResends = 3;
+  /// The largest difference of any joint (yaw across +-pi).
+  template <class A, class B>
+  static double distance(const A& a, const B& b) {
+    return std::max({std::abs(a.height - b.height),
+                     std::abs(std::remainder(a.yaw - b.yaw, 2 * M_PI)),
+                     std::abs(a.pitch - b.pitch), std::abs(a.roll - b.roll)});
+  }
   virtual void target(CycleContext& ctx, MastTarget& mast, const MastState& state) = 0;
   MastTarget goal_;
+  MastState start_;
   Time sent_{0};
+  int resent_ = 0;
 };
 
 class RaiseMast final : public MastMove {
