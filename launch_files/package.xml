@@ -21,6 +21,7 @@
   <test_depend>rospy</test_depend>
   <test_depend>actionlib</test_depend>
   <test_depend>rosnode</test_depend>
+  <test_depend>visualization_msgs</test_depend>
   <test_depend>sstar_msgs</test_depend>
   <test_depend>stereo_image_proc</test_depend>
   <test_depend>tf2_ros</test_depend>

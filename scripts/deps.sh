@@ -20,7 +20,7 @@ view=(rviz python3-rosbag librosbag-dev topic-tools libtopic-tools-dev xvfb)
 # rostest, and Debian's stereo_image_proc (with the package.xml files that
 # rospack and pluginlib need to find it and nodelet).
 test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-rt-dev graphviz python3-matplotlib
-      python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-ros python3-actionlib python3-std-msgs
+      python3-sensor-msgs python3-nav-msgs python3-geometry-msgs python3-tf2-ros python3-actionlib python3-std-msgs python3-visualization-msgs
       ros-stereo-image-proc libstereo-image-proc-dev libnodeletlib-tools ros-image-proc
       "${view[@]}")
 bench=("${build[@]}" libbenchmark-dev)

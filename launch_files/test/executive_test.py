@@ -15,6 +15,7 @@ from nav_msgs.msg import Odometry
 from sstar_msgs.msg import (BehaviourStatus, BehaviourStatusArray, ExecuteMissionAction, ExecuteMissionGoal,
                             MissionStatus, RepresentationState, TraceEvent)
 from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
 from wait_util import wait_for
 
 
@@ -131,6 +132,15 @@ class ExecutiveTest(unittest.TestCase):
         rospy.Subscriber("/rover/status/Collide", BehaviourStatus, status.append)
         self.assertTrue(wait_for(lambda: status, 30))
         self.assertEqual(status[0].behaviour, "Collide")
+        # The rviz markers: every one with a frame (rviz drops those without,
+        # DELETEALL included), the mission's text above the rover.
+        markers = []
+        rospy.Subscriber("/rover/network_markers", MarkerArray, markers.append)
+        self.assertTrue(wait_for(lambda: markers, 30))
+        self.assertEqual([m for m in markers[-1].markers if not m.header.frame_id], [])
+        texts = [m.text for m in markers[-1].markers if m.ns == "running"]
+        self.assertEqual(len(texts), 1)
+        self.assertIn(self.last_status().mission, texts[0])
 
     def test_6_a_replaced_mission_leaves_no_inhibition_held(self):
         first = self.publish("while W { move forward (30); } ensure (!Collide())\nstart W end")

@@ -941,6 +941,9 @@ class ExecutiveNode {
     markers_dirty_ = false;
     visualization_msgs::MarkerArray a;
     visualization_msgs::Marker clear;
+    // rviz passes every marker through its tf filter, DELETEALL included:
+    // one without a frame would be dropped.
+    clear.header.frame_id = base_frame_;
     clear.action = visualization_msgs::Marker::DELETEALL;
     a.markers.push_back(clear);
     const MissionReport r = exec_->report();
