@@ -231,6 +231,111 @@ TEST(Robot, AMastThatNeverMovesFailsTheBehaviour) {
   EXPECT_TRUE(said_why);
 }
 
+// A locomotor controller that takes `steps` steps for a task, ignores the
+// first `lost` tasks it is sent, and refuses everything when `refuse`.
+struct FakeController {
+  int steps = 20, lost = 0;
+  bool refuse = false;
+  uint64_t seen_version = 0;
+  int left = -1, received = 0;
+  void step(FakeRover& r) {
+    const uint64_t v = r.reps.task->version();
+    LocomotorState s = r.reps.task_state->get();
+    if (v != seen_version) {
+      seen_version = v;
+      const LocomotorTask t = r.reps.task->get();
+      if (++received > lost) {
+        s.command_id = t.id;
+        s.known = true;
+        if (refuse) {
+          s.state = LocomotorState::kRefused;
+        } else if (t.mode == LocomotorTask::kStop) {
+          s.state = LocomotorState::kIdle;
+          s.busy = false;
+          left = -1;
+        } else {
+          s.state = LocomotorState::kRunning;
+          s.busy = true;
+          left = steps;
+        }
+      }
+    } else if (left > 0 && --left == 0) {
+      s.state = LocomotorState::kSucceeded;
+      s.busy = false;
+    }
+    r.reps.task_state->set(s, "controller", r.clock->now());
+  }
+  void run(FakeRover& r, BehaviourInstance& b, int max_steps = 1000) {
+    for (int i = 0; i < max_steps && !b.status().ended(); ++i) {
+      r.net->runFor(seconds(0.01));
+      step(r);
+    }
+  }
+};
+
+TEST(Robot, DriveDistanceAndTurnAngleHandTheMoveToTheController) {
+  FakeRover r;
+  FakeController c;
+  auto& drive = r.add("DriveDistance", {0.5});
+  r.net->activate(drive);
+  c.run(r, drive);
+  EXPECT_EQ(drive.status().lifecycle, BehaviourState::Succeeded);
+  const LocomotorTask t = r.reps.task->get();
+  EXPECT_EQ(t.mode, LocomotorTask::kDistance);
+  EXPECT_EQ(t.distance, 0.5);
+  EXPECT_EQ(t.speed, 0.0);  // the robot's default
+  EXPECT_EQ(c.received, 1);
+  auto& turn = r.add("TurnAngle", {-M_PI / 2, 0.5});
+  r.net->activate(turn);
+  c.run(r, turn);
+  EXPECT_EQ(turn.status().lifecycle, BehaviourState::Succeeded);
+  EXPECT_EQ(r.reps.task->get().mode, LocomotorTask::kAngle);
+  EXPECT_EQ(r.reps.task->get().angle, -M_PI / 2);
+  EXPECT_EQ(r.reps.task->get().speed, 0.5);
+  EXPECT_NE(r.reps.task->get().id, t.id);
+}
+
+TEST(Robot, ALostLocomotorTaskIsSentAgainAndARefusedOneFails) {
+  FakeRover r;
+  FakeController lossy;
+  lossy.lost = 1;
+  auto& drive = r.add("DriveDistance", {0.5});
+  r.net->activate(drive);
+  lossy.run(r, drive);
+  EXPECT_EQ(drive.status().lifecycle, BehaviourState::Succeeded);
+  EXPECT_EQ(lossy.received, 2);
+
+  FakeController refusing;
+  refusing.refuse = true;
+  refusing.seen_version = r.reps.task->version();
+  auto& again = r.add("DriveDistance", {0.5}, "again");
+  r.net->activate(again);
+  refusing.run(r, again);
+  EXPECT_EQ(again.status().lifecycle, BehaviourState::Failed);
+  bool said_why = false;
+  for (const auto& e : r.net->exceptions().since(0))
+    said_why = said_why || e.what == "again: the locomotor refused it";
+  EXPECT_TRUE(said_why);
+}
+
+TEST(Robot, AStoppedLocomotorTaskCommandsAStop) {
+  FakeRover r;
+  FakeController c;
+  c.steps = 100000;
+  auto& drive = r.add("DriveDistance", {5.0});
+  r.net->activate(drive);
+  for (int i = 0; i < 20; ++i) {
+    r.net->runFor(seconds(0.01));
+    c.step(r);
+  }
+  EXPECT_EQ(drive.state(), BehaviourState::Running);
+  const uint32_t id = r.reps.task->get().id;
+  r.net->stop(drive);
+  r.net->waitIdle();
+  EXPECT_EQ(r.reps.task->get().mode, LocomotorTask::kStop);
+  EXPECT_EQ(r.reps.task->get().id, id);
+}
+
 TEST(Robot, WanderDrivesAndTurnsAwayFromObstaclesAhead) {
   FakeRover r;
   auto& wander = r.add("Wander");

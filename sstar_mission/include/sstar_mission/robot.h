@@ -102,6 +102,30 @@ struct StereoFrame {
   std::shared_ptr<const Image> left, right;
 };
 
+/// A command for the robot's own locomotor controller (actuator
+/// "LocomotorTask"): drive a distance or turn an angle, and report back in
+/// LocomotorState. The executive sends it as a blocking sstar_msgs/
+/// LocomotorCommand; it owns the wheels until it ends (docs/executive.md).
+struct LocomotorTask {
+  enum Mode : uint8_t { kNone = 0, kStop = 1, kDistance = 2, kAngle = 3 };
+  uint8_t mode = kNone;
+  double distance = 0;  ///< m (kDistance), negative = backwards
+  double angle = 0;     ///< rad (kAngle), positive = counter-clockwise
+  double speed = 0;     ///< m/s or rad/s limit; 0 = the robot's default
+  uint32_t id = 0;      ///< echoed in LocomotorState::command_id
+};
+
+/// The locomotor controller's report (sensor "LocomotorState"); `state` has
+/// sstar_msgs/LocomotorStatus's values.
+struct LocomotorState {
+  enum State : uint8_t { kIdle = 0, kRunning = 1, kSucceeded = 2, kAborted = 3, kRefused = 4 };
+  uint32_t command_id = 0;  ///< the current or last command
+  bool busy = false;
+  uint8_t state = kIdle;
+  double time_left = 0;  ///< s
+  bool known = false;    ///< a status has arrived
+};
+
 /// Names of the robot's representations (the defaults of the manifests).
 inline constexpr const char* kLocomotor = "Locomotor";
 inline constexpr const char* kCollisionSensor = "CollisionSensor";
@@ -110,6 +134,8 @@ inline constexpr const char* kPose = "Pose";
 inline constexpr const char* kCameraMast = "CameraMast";
 inline constexpr const char* kMastState = "MastState";
 inline constexpr const char* kStereoCameraImage = "StereoCameraImage";
+inline constexpr const char* kLocomotorTask = "LocomotorTask";
+inline constexpr const char* kLocomotorState = "LocomotorState";
 
 /// The robot's representations in a network.
 struct RobotRepresentations {
@@ -120,6 +146,8 @@ struct RobotRepresentations {
   std::shared_ptr<TypedRepresentation<MastTarget>> mast;
   std::shared_ptr<TypedRepresentation<MastState>> mast_state;
   std::shared_ptr<TypedRepresentation<StereoFrame>> stereo;
+  std::shared_ptr<TypedRepresentation<LocomotorTask>> task;
+  std::shared_ptr<TypedRepresentation<LocomotorState>> task_state;
 };
 
 /// Adds every robot representation to `net` (throws ConfigError if a name is taken).
@@ -130,7 +158,8 @@ RobotRepresentations addRobotRepresentations(Network& net);
 void addRobotToCatalog(mission::Catalog& catalog);
 
 /// Registers the standard behaviours in `registry` (idempotent): MoveForward,
-/// Turn, Wait, Stop, RaiseMast, LowerMast, TurnCamera, Collide, Wander
+/// Turn, DriveDistance, TurnAngle, Wait, StandStill, RaiseMast, LowerMast,
+/// TurnCamera, Collide, Wander
 /// (docs/executive.md lists their manifests). The executive's registry is
 /// BehaviourRegistry::global(); tests may use their own.
 void registerRobotBehaviours(BehaviourRegistry& registry);
@@ -172,5 +201,15 @@ template <>
 struct RepresentationTraits<robot::StereoFrame> {
   static const char* typeName() { return "StereoCameraImage"; }
   static FieldTable<robot::StereoFrame> fields();
+};
+template <>
+struct RepresentationTraits<robot::LocomotorTask> {
+  static const char* typeName() { return "LocomotorTask"; }
+  static FieldTable<robot::LocomotorTask> fields();
+};
+template <>
+struct RepresentationTraits<robot::LocomotorState> {
+  static const char* typeName() { return "LocomotorState"; }
+  static FieldTable<robot::LocomotorState> fields();
 };
 }  // namespace sstar

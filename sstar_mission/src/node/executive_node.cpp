@@ -19,6 +19,7 @@
 #include <sstar_msgs/ExceptionRecord.h>
 #include <sstar_msgs/ExecuteMissionAction.h>
 #include <sstar_msgs/LocomotorCommand.h>
+#include <sstar_msgs/LocomotorStatus.h>
 #include <sstar_msgs/MastCommand.h>
 #include <sstar_msgs/MastStatus.h>
 #include <sstar_msgs/MissionStatus.h>
@@ -302,6 +303,7 @@ class ExecutiveNode {
     const auto& r = exec_->robot();
     if (locomotor_watcher_) r.locomotor->removeWatcher(locomotor_watcher_.get());
     if (mast_watcher_) r.mast->removeWatcher(mast_watcher_.get());
+    if (task_watcher_) r.task->removeWatcher(task_watcher_.get());
     for (auto& [name, m] : mirrors_) m.rep->removeWatcher(m.watcher.get());
     live_ = false;  // what the executive says while it goes is not published
     exec_.reset();
@@ -442,6 +444,12 @@ class ExecutiveNode {
             s.topics[0], 10, [this, name, joints](const sensor_msgs::JointState::ConstPtr& m) {
               onJointStates(name, joints, *m);
             }));
+      } else if (s.type == "locomotor_status") {
+        if (s.representation != robot::kLocomotorState) throw wrong(robot::kLocomotorState);
+        subs_.push_back(nh_.subscribe<sstar_msgs::LocomotorStatus>(
+            s.topics[0], 10, [this, name](const sstar_msgs::LocomotorStatus::ConstPtr& m) {
+              onLocomotorStatus(name, *m);
+            }));
       } else if (s.type == "mast_status") {
         if (s.representation != robot::kMastState) throw wrong(robot::kMastState);
         subs_.push_back(nh_.subscribe<sstar_msgs::MastStatus>(
@@ -461,7 +469,8 @@ class ExecutiveNode {
         }
       } else {
         throw std::runtime_error("unknown sensor binding type '" + s.type +
-                                 "' (bumpers, ranges, odometry, mast_status, joint_states, stereo)");
+                                 "' (bumpers, ranges, odometry, locomotor_status, mast_status, joint_states, "
+                                 "stereo)");
       }
       watchdog_.watch(name, sstar::seconds(s.stale_after), now);
       wall_watchdog_.watch(name, s.stale_after > 0 ? sstar::seconds(wall_stale_after_) : sstar::Duration(0),
@@ -479,7 +488,7 @@ class ExecutiveNode {
         if (a.type == "twist") {
           out.pub = nh_.advertise<geometry_msgs::Twist>(a.topic, 10);
         } else {
-          out.pub = nh_.advertise<sstar_msgs::LocomotorCommand>(a.topic, 10);
+          out.pub = commandPublisher(a.topic);
         }
         locomotor_out_.push_back(out);
         if (a.rate > 0) {
@@ -491,10 +500,19 @@ class ExecutiveNode {
         if (a.representation != robot::kCameraMast)
           throw std::runtime_error("actuator binding 'mast_command' needs representation 'CameraMast'");
         mast_pubs_.push_back(nh_.advertise<sstar_msgs::MastCommand>(a.topic, 10));
+      } else if (a.type == "locomotor_command") {
+        if (a.representation != robot::kLocomotorTask)
+          throw std::runtime_error("actuator binding 'locomotor_command' needs representation 'LocomotorTask'");
+        task_pubs_.push_back(commandPublisher(a.topic));
       } else {
         throw std::runtime_error("unknown actuator binding type '" + a.type +
-                                 "' (twist, locomotor_velocity, wheel_speeds, mast_command)");
+                                 "' (twist, locomotor_velocity, wheel_speeds, mast_command, "
+                                 "locomotor_command)");
       }
+    }
+    if (!task_pubs_.empty()) {
+      task_watcher_ = std::make_shared<ActuatorWatcher>([this] { sendTask(); });
+      r.task->addWatcher(task_watcher_);
     }
     if (!locomotor_out_.empty()) {
       locomotor_watcher_ = std::make_shared<ActuatorWatcher>([this] { sendLocomotor(); });
@@ -506,12 +524,23 @@ class ExecutiveNode {
     }
   }
 
+  /// One publisher per LocomotorCommand topic: velocity set-points and
+  /// tasks bound to the same topic then reach the robot in the order sent.
+  ros::Publisher commandPublisher(const std::string& topic) {
+    auto known = command_pubs_.find(topic);
+    if (known == command_pubs_.end())
+      known = command_pubs_.emplace(topic, nh_.advertise<sstar_msgs::LocomotorCommand>(topic, 10)).first;
+    return known->second;
+  }
+
   bool actuatorsConnected() const {
     for (const auto& out : locomotor_out_) {
       if (out.pub.getNumSubscribers() == 0) return false;
     }
-    for (const auto& p : mast_pubs_) {
-      if (p.getNumSubscribers() == 0) return false;
+    for (const auto* pubs : {&mast_pubs_, &task_pubs_}) {
+      for (const auto& p : *pubs) {
+        if (p.getNumSubscribers() == 0) return false;
+      }
     }
     return true;
   }
@@ -656,6 +685,13 @@ class ExecutiveNode {
     robot::Velocity v = exec_->robot().locomotor->get();
     if (stopped_for_safety_.load()) v = robot::Velocity{};
     std::lock_guard<std::mutex> lock(send_lock_);
+    if (task_running_) {
+      // A distance or angle task owns the wheels (it is blocking: the
+      // controller would refuse set-points). A behaviour that drives by
+      // velocity meanwhile (a reflex) takes them back: the task is stopped.
+      if (v.speed == 0 && v.turn_rate == 0) return;
+      publishTaskStop();
+    }
     for (auto& out : locomotor_out_) {
       if (out.type == "twist") {
         geometry_msgs::Twist t;
@@ -682,6 +718,61 @@ class ExecutiveNode {
     }
   }
 
+  /// A LocomotorTask as a blocking LocomotorCommand (STOP is never refused).
+  void sendTask() {
+    const robot::LocomotorTask t = exec_->robot().task->get();
+    if (t.mode == robot::LocomotorTask::kNone) return;
+    sstar_msgs::LocomotorCommand c;
+    c.header.stamp = toRos(clock_->now());
+    c.header.frame_id = base_frame_;
+    c.id = t.id;
+    c.blocking = true;
+    if (t.mode == robot::LocomotorTask::kDistance) {
+      c.mode = sstar_msgs::LocomotorCommand::MOVE_DISTANCE;
+      c.distance = t.distance;
+      c.linear = t.speed;
+    } else if (t.mode == robot::LocomotorTask::kAngle) {
+      c.mode = sstar_msgs::LocomotorCommand::TURN_ANGLE;
+      c.angle = t.angle;
+      c.angular = t.speed;
+    } else {
+      c.mode = sstar_msgs::LocomotorCommand::STOP;
+    }
+    std::lock_guard<std::mutex> lock(send_lock_);
+    if (stopped_for_safety_.load()) c.mode = sstar_msgs::LocomotorCommand::STOP;
+    task_running_ = c.mode != sstar_msgs::LocomotorCommand::STOP;
+    running_task_id_ = c.id;
+    for (auto& p : task_pubs_) p.publish(c);
+  }
+  /// Call with send_lock_ held.
+  void publishTaskStop() {
+    sstar_msgs::LocomotorCommand c;
+    c.header.stamp = toRos(clock_->now());
+    c.header.frame_id = base_frame_;
+    c.mode = sstar_msgs::LocomotorCommand::STOP;
+    c.id = ++command_id_;
+    for (auto& p : task_pubs_) p.publish(c);
+    task_running_ = false;
+  }
+
+  void onLocomotorStatus(const std::string& name, const sstar_msgs::LocomotorStatus& m) {
+    fed(name);
+    robot::LocomotorState s;
+    s.command_id = m.command_id;
+    s.busy = m.busy;
+    s.state = m.state;
+    s.time_left = m.time_left;
+    s.known = true;
+    {
+      // The task has ended (or something else runs): velocities may go again.
+      std::lock_guard<std::mutex> lock(send_lock_);
+      if (task_running_ && m.command_id == running_task_id_ && !m.busy &&
+          m.state != sstar_msgs::LocomotorStatus::RUNNING)
+        task_running_ = false;
+    }
+    exec_->robot().task_state->set(s, "executive", clock_->now());
+  }
+
   void sendMast() {
     const robot::MastTarget t = exec_->robot().mast->get();
     sstar_msgs::MastCommand c;
@@ -700,6 +791,7 @@ class ExecutiveNode {
 
   void commandStop() {
     std::lock_guard<std::mutex> lock(send_lock_);
+    if (!task_pubs_.empty()) publishTaskStop();
     for (auto& out : locomotor_out_) {
       if (out.type == "twist") {
         out.pub.publish(geometry_msgs::Twist());
@@ -1032,7 +1124,12 @@ class ExecutiveNode {
   std::vector<ros::Publisher> mast_pubs_;
   std::shared_ptr<sstar::Watcher> locomotor_watcher_, mast_watcher_;
   std::mutex send_lock_;
-  uint32_t command_id_ = 0;
+  uint32_t command_id_ = 0x80000000u;  ///< the node's own command ids (behaviours' tasks count from 1)
+  std::vector<ros::Publisher> task_pubs_;
+  std::map<std::string, ros::Publisher> command_pubs_;
+  std::shared_ptr<sstar::Watcher> task_watcher_;
+  bool task_running_ = false;  ///< guarded by send_lock_: a distance/angle task owns the wheels
+  uint32_t running_task_id_ = 0;
   std::atomic<bool> stopped_for_safety_{false};
 
   std::map<std::string, Mirror> mirrors_;

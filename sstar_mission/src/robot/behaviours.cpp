@@ -3,6 +3,7 @@
 // Locomotor, so the runtime takes its contribution back when it ends or is
 // inhibited (a reflex that inhibits it takes over the wheels, and the rover
 // stops when nothing drives it).
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -124,6 +125,114 @@ class Turn final : public PureBehaviour {
   double last_ = 0, turned_ = 0;
 };
 
+/// A distance or an angle done by the robot's own locomotor controller
+/// (LocomotorTask, sent blocking by the executive). Ends when the controller
+/// reports this command done; fails when it aborts or refuses it or another
+/// command replaces it (a reflex driving by velocity stops it). A command the
+/// controller never acknowledges (lost before the robot listened) is sent
+/// again, up to three times. Stopped, it commands a stop.
+class LocomotorMove : public PureBehaviour {
+ public:
+  enum In { kAmount, kLimit, kStateIn };
+  enum Out { kTaskOut };
+  static BehaviourManifest base(const char* name, const char* what, ParamSpec amount,
+                                ParamSpec limit) {
+    BehaviourManifest m;
+    m.name = name;
+    m.description = what;
+    m.inputs = {numberSlot(amount.slot.c_str()), numberSlot(limit.slot.c_str()),
+                input("state", "LocomotorState", kLocomotorState, true,
+                      "The controller's report")};
+    m.outputs = {SlotSpec{"task", "LocomotorTask", kLocomotorTask, false, ""}};
+    m.params = {std::move(amount), std::move(limit)};
+    m.incompatible = {"Wander", "MoveForward", "Turn"};
+    m.period = seconds(0.1);
+    m.duration_estimate = seconds(10);
+    return m;
+  }
+  CycleResult cycle(CycleContext& ctx) override {
+    if (ctx.firstCycle()) {
+      static std::atomic<uint32_t> next_id{1};
+      id_ = next_id.fetch_add(1);
+      send(ctx);
+      return CycleResult::Continue;
+    }
+    const LocomotorState state = ctx.get<LocomotorState>(kStateIn);
+    if (state.known && state.command_id == id_) {
+      seen_ = true;
+      if (state.state == LocomotorState::kSucceeded && !state.busy) return CycleResult::Succeeded;
+      if (state.state == LocomotorState::kAborted || state.state == LocomotorState::kRefused)
+        return fail(ctx, state.state == LocomotorState::kAborted ? "the locomotor aborted it"
+                                                                  : "the locomotor refused it");
+      return CycleResult::Continue;
+    }
+    if (seen_) return fail(ctx, "another locomotor command replaced it");
+    if (ctx.now() - sent_ < seconds(1.0)) return CycleResult::Continue;
+    if (++resent_ > 3) return fail(ctx, "the locomotor did not answer 4 commands");
+    send(ctx);
+    return CycleResult::Continue;
+  }
+  void onEnd(CycleContext& ctx, EndReason reason) override {
+    if (reason != EndReason::Stopped) return;
+    LocomotorTask stop;
+    stop.mode = LocomotorTask::kStop;
+    stop.id = id_;
+    ctx.set(kTaskOut, stop);
+  }
+
+ protected:
+  virtual void fill(LocomotorTask& task, double amount) const = 0;
+
+ private:
+  void send(CycleContext& ctx) {
+    LocomotorTask t;
+    fill(t, ctx.number(kAmount));
+    t.speed = std::abs(ctx.number(kLimit));
+    t.id = id_;
+    ctx.set(kTaskOut, t);
+    sent_ = ctx.now();
+  }
+  CycleResult fail(CycleContext& ctx, const std::string& why) {
+    // Why, beside the runtime's own behaviour-failed record.
+    ctx.raise(ExceptionKind::RuntimeError, ctx.instanceId() + ": " + why);
+    return CycleResult::Failed;
+  }
+  uint32_t id_ = 0;
+  Time sent_{0};
+  int resent_ = 0;
+  bool seen_ = false;
+};
+
+class DriveDistance final : public LocomotorMove {
+ public:
+  static BehaviourManifest manifest() {
+    return base("DriveDistance",
+                "Drive straight for a distance with the robot's own controller (negative = back)",
+                numberParam("distance", "m", 1.0, "How far"),
+                numberParam("speed", "m/s", 0.0, "The speed limit (0 = the robot's default)"));
+  }
+  explicit DriveDistance(const InstanceConfig&) {}
+  void fill(LocomotorTask& t, double amount) const override {
+    t.mode = LocomotorTask::kDistance;
+    t.distance = amount;
+  }
+};
+
+class TurnAngle final : public LocomotorMove {
+ public:
+  static BehaviourManifest manifest() {
+    return base("TurnAngle",
+                "Turn in place by an angle with the robot's own controller (positive = left)",
+                numberParam("angle", "deg", 90.0, "How far"),
+                numberParam("rate", "deg/s", 0.0, "The turn-rate limit (0 = the robot's default)"));
+  }
+  explicit TurnAngle(const InstanceConfig&) {}
+  void fill(LocomotorTask& t, double amount) const override {
+    t.mode = LocomotorTask::kAngle;
+    t.angle = amount;
+  }
+};
+
 /// Does nothing for a while: ends once the time has passed.
 class Wait final : public PureBehaviour {
  public:
@@ -159,7 +268,7 @@ class StandStill final : public PureBehaviour {
     m.name = "StandStill";
     m.description = "Keep the rover still, inhibiting the other driving behaviours";
     m.outputs = {locomotorOut()};
-    m.incompatible = {"Wander", "MoveForward", "Turn"};
+    m.incompatible = {"Wander", "MoveForward", "Turn", "DriveDistance", "TurnAngle"};
     m.termination = Termination::Continuous;
     return m;
   }
@@ -288,7 +397,8 @@ class Collide final : public PureBehaviour {
     m.description = "Back away from what the bumper touched and turn a random angle";
     m.inputs = {input("collision", "CollisionSensor", kCollisionSensor, true, "The bumpers")};
     m.outputs = {locomotorOut()};
-    m.incompatible = {"Wander", "MoveForward", "Turn", "GoToTarget", "GotoLandmark"};
+    m.incompatible = {"Wander", "MoveForward", "Turn", "DriveDistance", "TurnAngle",
+                      "GoToTarget", "GotoLandmark"};
     m.start_mode = StartMode::OnTrigger;
     m.reactive = true;
     m.period = seconds(0.05);
@@ -372,6 +482,8 @@ void registerRobotBehaviours(BehaviourRegistry& registry) {
   };
   add(std::common_type<MoveForward>{});
   add(std::common_type<Turn>{});
+  add(std::common_type<DriveDistance>{});
+  add(std::common_type<TurnAngle>{});
   add(std::common_type<Wait>{});
   add(std::common_type<StandStill>{});
   add(std::common_type<RaiseMast>{});

@@ -65,6 +65,23 @@ FieldTable<StereoFrame> RepresentationTraits<StereoFrame>::fields() {
       .add("baseline", &StereoFrame::baseline);
 }
 
+FieldTable<LocomotorTask> RepresentationTraits<LocomotorTask>::fields() {
+  return FieldTable<LocomotorTask>()
+      .add("mode", [](const LocomotorTask& t) { return Value(static_cast<int64_t>(t.mode)); })
+      .add("distance", &LocomotorTask::distance)
+      .add("angle", &LocomotorTask::angle)
+      .add("speed", &LocomotorTask::speed)
+      .add("id", &LocomotorTask::id);
+}
+
+FieldTable<LocomotorState> RepresentationTraits<LocomotorState>::fields() {
+  return FieldTable<LocomotorState>()
+      .add("command_id", &LocomotorState::command_id)
+      .add("busy", &LocomotorState::busy)
+      .add("state", [](const LocomotorState& s) { return Value(static_cast<int64_t>(s.state)); })
+      .add("time_left", &LocomotorState::time_left);
+}
+
 namespace robot {
 
 double Proximity::nearestWithin(double bearing, double half_width) const {
@@ -85,6 +102,8 @@ RobotRepresentations addRobotRepresentations(Network& net) {
   r.mast = net.add<MastTarget>(kCameraMast);
   r.mast_state = net.add<MastState>(kMastState);
   r.stereo = net.add<StereoFrame>(kStereoCameraImage);
+  r.task = net.add<LocomotorTask>(kLocomotorTask);
+  r.task_state = net.add<LocomotorState>(kLocomotorState);
   return r;
 }
 
@@ -141,6 +160,20 @@ void addRobotToCatalog(mission::Catalog& catalog) {
        {"height", "int", "", ""},
        {"fx", "double", "", "Focal length, pixels"},
        {"baseline", "double", "m", "Stereo baseline"}});
+
+  rep(kLocomotorTask, "LocomotorTask", RepresentationRole::Actuator,
+      "A distance or angle for the robot's own locomotor controller",
+      {{"mode", "int", "", "0 none, 1 stop, 2 distance, 3 angle"},
+       {"distance", "double", "m", ""},
+       {"angle", "double", "rad", ""},
+       {"speed", "double", "", "Speed or turn-rate limit (0 = the robot's default)"},
+       {"id", "int", "", "Command id"}});
+  rep(kLocomotorState, "LocomotorState", RepresentationRole::Sensor,
+      "The locomotor controller's report on its current or last command",
+      {{"command_id", "int", "", ""},
+       {"busy", "bool", "", ""},
+       {"state", "int", "", "0 idle, 1 running, 2 succeeded, 3 aborted, 4 refused"},
+       {"time_left", "double", "s", ""}});
 
   SymbolInfo min_proximity;
   min_proximity.name = "MIN_PROXIMITY";
