@@ -103,6 +103,9 @@ class ExecutiveTest(unittest.TestCase):
         self.assertEqual(result.outcome, MissionStatus.SUCCEEDED)
         self.assertEqual(result.status.mission, "action mission")
         self.assertEqual(result.status.instances_ended, 2)
+        # 0.4 m at 0.3 m/s (slowing down at the end), then 1 s of waiting.
+        self.assertGreater(result.duration, 2.3)
+        self.assertLess(result.duration, 4.0)
         self.assertTrue(feedback)
         self.assertTrue(any("MoveForward" in f.running for f in feedback))
         self.assertTrue(any(0 < f.progress < 1 for f in feedback))

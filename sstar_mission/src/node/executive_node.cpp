@@ -8,6 +8,7 @@
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <ros/xmlrpc_manager.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
@@ -55,6 +56,13 @@ namespace robot = sstar::robot;
 
 std::atomic<bool> g_shutdown_requested{false};
 void onSignal(int) { g_shutdown_requested = true; }
+/// The master's (or `rosnode kill`'s) shutdown request, taken like a signal:
+/// roscpp's own would tear the node down before it could command a stop.
+void onShutdownRequest(XmlRpc::XmlRpcValue& params, XmlRpc::XmlRpcValue& result) {
+  (void)params;
+  g_shutdown_requested = true;
+  result = ros::xmlrpc::responseInt(1, "", 0);
+}
 
 ros::Time toRos(sstar::Time t) {
   if (t == sstar::kNever || t.count() <= 0) return ros::Time(0);
@@ -888,6 +896,7 @@ class ExecutiveNode {
       sstar_msgs::ExecuteMissionResult res;
       res.outcome = static_cast<uint8_t>(r.state);
       res.status = toMsg(r, toRos(clock_->now()));
+      res.duration = sstar::toSeconds(r.ended - r.started);
       for (const auto& e : exec_->missionExceptions()) res.exceptions.push_back(toMsg(e));
       if (r.state == MissionState::Succeeded) {
         action_.setSucceeded(res);
@@ -1154,6 +1163,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   ros::NodeHandle nh, pnh("~");
+  ros::XMLRPCManager::instance()->unbind("shutdown");
+  ros::XMLRPCManager::instance()->bind("shutdown", onShutdownRequest);
   try {
     ExecutiveNode node(nh, pnh);
     ros::spin();
