@@ -81,6 +81,57 @@ TEST(Parser, Figure9Shape) {
   EXPECT_EQ(list.items.size(), 3u);
 }
 
+// An element's kinds share storage (ast.h): a new element reads as empty
+// through every member, and what a kind sets is read back through its own.
+TEST(Parser, ElementMembersOfEachKind) {
+  const Element fresh;
+  EXPECT_EQ(fresh.kind, Element::Kind::Call);
+  EXPECT_TRUE(fresh.call.name.words.empty());
+  EXPECT_TRUE(fresh.call.args.empty());
+  EXPECT_TRUE(fresh.use.words.empty());
+  EXPECT_TRUE(fresh.items.empty());
+  EXPECT_EQ(fresh.phase, nullptr);
+  EXPECT_EQ(fresh.while_block, nullptr);
+  EXPECT_EQ(fresh.delay, nullptr);
+  EXPECT_EQ(fresh.open.begin, 0u);
+  EXPECT_EQ(fresh.close.end, 0u);
+
+  Parsed p(
+      "start phase P { a(1) } while W { P } ensure (!b()); W; [c(), d()); "
+      "e() starts after 3s f(); go(2, X.y); end");
+  ASSERT_FALSE(p.diags.hasErrors()) << p.diags.rendered();
+  const auto& items = p.mission.body.items;
+  ASSERT_EQ(items.size(), 6u);
+  ASSERT_EQ(items[0]->kind, Element::Kind::Phase);
+  ASSERT_NE(items[0]->phase, nullptr);
+  EXPECT_EQ(items[0]->while_block, nullptr);
+  EXPECT_EQ(items[0]->phase->name.text(), "P");
+  ASSERT_EQ(items[1]->kind, Element::Kind::While);
+  EXPECT_EQ(items[1]->phase, nullptr);
+  ASSERT_NE(items[1]->while_block, nullptr);
+  EXPECT_EQ(items[1]->while_block->body.items[0]->use.text(), "P");
+  ASSERT_EQ(items[2]->kind, Element::Kind::Use);
+  EXPECT_EQ(items[2]->use.text(), "W");
+  ASSERT_EQ(items[3]->kind, Element::Kind::StartList);
+  ASSERT_EQ(items[3]->items.size(), 2u);
+  EXPECT_EQ(items[3]->items[1]->call.name.text(), "d");
+  EXPECT_EQ(p.source.slice(items[3]->open), "[");
+  EXPECT_EQ(p.source.slice(items[3]->close), ")");
+  ASSERT_EQ(items[4]->kind, Element::Kind::Binary);
+  EXPECT_EQ(items[4]->connector, ast::Connector::StartsAfter);
+  EXPECT_EQ(p.source.slice(items[4]->connector_span), "starts after");
+  ASSERT_TRUE(items[4]->delay);
+  EXPECT_EQ(items[4]->delay->value, 3);
+  ASSERT_EQ(items[4]->items.size(), 2u);
+  EXPECT_EQ(items[4]->items[0]->call.name.text(), "e");
+  ASSERT_EQ(items[5]->kind, Element::Kind::Call);
+  EXPECT_EQ(items[5]->call.name.text(), "go");
+  ASSERT_EQ(items[5]->call.args.size(), 2u);
+  EXPECT_EQ(items[5]->call.args[0].number.value, 2);
+  EXPECT_EQ(items[5]->call.args[1].field, "y");
+  EXPECT_EQ(p.source.slice(items[5]->call.close), ")");
+}
+
 TEST(Parser, MultiWordNamesAndJuxtaposedUses) {
   Parsed p(readMission("panorama_3_1_5_fixed.sstar"));
   ASSERT_FALSE(p.diags.hasErrors()) << p.diags.rendered();

@@ -131,6 +131,13 @@ using ElementPtr = Element*;
 /// An element of a sequence: a behaviour call, a use of a phase or while, a
 /// list, a binary connector, or an inline phase or while definition (which
 /// is used where it stands).
+///
+/// Only the members of the element's kind may be read: most elements of a
+/// big mission are calls, and the other kinds' members share storage with a
+/// call's or with each other's (an element is 96 bytes, not 168; a mission of
+/// a million calls has one and a half million elements). A new element reads
+/// as empty through every member: the constructor value-initialises the
+/// largest member of each union, which zeroes all of its bytes.
 struct Element {
   enum class Kind : uint8_t { Call, Use, StartList, EndList, Binary, Phase, While };
   Kind kind = Kind::Call;
@@ -140,17 +147,28 @@ struct Element {
   bool after_semicolon = false;
   uint32_t index = 0;  ///< the element's number in the file (parse order)
   Span span;
-  Call call;                                    ///< Call
-  Name use;                                     ///< Use (one word)
-  List<ElementPtr> items;                       ///< lists: members; Binary: {lhs, rhs}
-  Span connector_span;                          ///< Binary
-  /// Binary StartsAfter: the optional time (in the arena; a pointer, not an
-  /// optional, as most elements have none and there are millions of them).
-  const Number* delay = nullptr;
-  PhaseDef* phase = nullptr;                    ///< Phase
-  WhileDef* while_block = nullptr;              ///< While
-  Span open, close;                             ///< lists: the brackets
+  union {
+    Call call;               ///< Call
+    Name use;                ///< Use (one word)
+    List<ElementPtr> items;  ///< lists: members; Binary: {lhs, rhs}
+  };
+  union {
+    PhaseDef* phase;      ///< Phase
+    Span connector_span;  ///< Binary
+    Span open;            ///< lists: the '[' or '('
+  };
+  union {
+    WhileDef* while_block;  ///< While
+    /// Binary StartsAfter: the optional time (in the arena; a pointer, not
+    /// an optional, as most elements have none).
+    const Number* delay;
+    Span close;  ///< lists: the ')' or ']'
+  };
+  Element() : call(), phase(), while_block() {}
 };
+static_assert(sizeof(Element) == 96, "an element is a call's size and two words more");
+static_assert(std::is_trivially_destructible_v<Element> && std::is_trivially_copyable_v<Element>,
+              "kept in the arena");
 
 /// Elements separated by ';' (or juxtaposed after a phase/while use or a
 /// definition, as the thesis's printed missions do).

@@ -58,13 +58,15 @@ enum class Relation : uint8_t {
 };
 const char* relationName(Relation r);  ///< "followed_by", "starts_with", ...
 
+// The fields are ordered so that an edge has no padding inside (32 bytes,
+// not 40): a big mission has millions of them.
 struct Edge {
   Relation relation = Relation::FollowedBy;
+  bool list = false;  ///< EndsWith: from an end-aligned list (no violation)
   NodeId from = kNoNode;
   NodeId to = kNoNode;
-  double delay = 0;   ///< seconds: FollowedBy (staggered end-aligned lists), StartsAfter
-  bool list = false;  ///< EndsWith: from an end-aligned list (no violation)
   Span span;          ///< the connector or list in the source
+  double delay = 0;   ///< seconds: FollowedBy (staggered end-aligned lists), StartsAfter
 };
 
 /// A behaviour argument after checking (5.1.5): what the slot is bound to.
@@ -122,6 +124,36 @@ class ArgumentList {
   ArgumentList(std::vector<Argument> arguments);  // NOLINT: a list is its vector
   ArgumentList(std::initializer_list<Argument> arguments)
       : ArgumentList(std::vector<Argument>(arguments)) {}
+  ArgumentList(const ArgumentList& o) : data_(o.data_), size_(o.size_), owned_(o.owned_) {
+    if (owned_) retain();
+  }
+  ArgumentList& operator=(const ArgumentList& o) {
+    if (o.owned_) o.retain();  // first: `o` may be this list
+    if (owned_) release();
+    data_ = o.data_;
+    size_ = o.size_;
+    owned_ = o.owned_;
+    return *this;
+  }
+  ArgumentList(ArgumentList&& o) noexcept : data_(o.data_), size_(o.size_), owned_(o.owned_) {
+    o.data_ = nullptr;
+    o.size_ = 0;
+    o.owned_ = false;
+  }
+  ArgumentList& operator=(ArgumentList&& o) noexcept {
+    if (this == &o) return *this;
+    if (owned_) release();
+    data_ = o.data_;
+    size_ = o.size_;
+    owned_ = o.owned_;
+    o.data_ = nullptr;
+    o.size_ = 0;
+    o.owned_ = false;
+    return *this;
+  }
+  ~ArgumentList() {
+    if (owned_) release();
+  }
   /// A view of `size` arguments kept elsewhere (by a graph).
   static ArgumentList view(const Argument* data, size_t size) {
     ArgumentList l;
@@ -140,9 +172,16 @@ class ArgumentList {
   size_t ownedHeapBytes() const;
 
  private:
+  // Every behaviour node has a list, so it is two words, not four (a
+  // shared_ptr beside the view): a list that owns its arguments keeps them
+  // in one block with a reference count in front, shared by its copies.
+  struct Block;
+  Block* block() const;
+  void retain() const;
+  void release();
   const Argument* data_ = nullptr;
   uint32_t size_ = 0;
-  std::shared_ptr<const std::vector<Argument>> owned_;  ///< null for a view
+  bool owned_ = false;  ///< data_ is in a Block (else a view)
 };
 
 /// A While's ensure clause (5.1.6). Every inlined copy of one while block

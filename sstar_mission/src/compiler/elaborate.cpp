@@ -66,8 +66,13 @@ struct Def {
 struct Known {
   const sstar::BehaviourManifest* manifest = nullptr;
   std::string_view name;  ///< the manifest name
-  /// Per manifest parameter: its name and the input slot it binds.
-  std::vector<std::pair<std::string_view, std::string_view>> params;
+  /// Per manifest parameter, what every call needs of it.
+  struct Param {
+    std::string_view name, slot;  ///< its name and the input slot it binds
+    int input = -1;               ///< the slot's index in the manifest's inputs, or -1
+    bool has_default = false;     ///< an empty or omitted argument is allowed
+  };
+  std::vector<Param> params;
   std::optional<double> duration_estimate;  ///< seconds
   bool prohibited = false;  ///< some ensure clause prohibits it (set in pass 1)
 };
@@ -464,8 +469,14 @@ class Elaborator {
       k->name = graph_.keep(m->name);
       k->params.reserve(m->params.size());
       for (const sstar::ParamSpec& p : m->params) {
-        const std::string_view param = graph_.keep(p.name);
-        k->params.emplace_back(param, p.slot == p.name ? param : graph_.keep(p.slot));
+        Known::Param kp;
+        kp.name = graph_.keep(p.name);
+        kp.slot = p.slot == p.name ? kp.name : graph_.keep(p.slot);
+        kp.input = m->inputIndex(p.slot);
+        kp.has_default =
+            p.default_number.has_value() ||
+            (kp.input >= 0 && !m->inputs[static_cast<size_t>(kp.input)].default_rep.empty());
+        k->params.push_back(kp);
       }
       if (m->duration_estimate) k->duration_estimate = toSeconds(*m->duration_estimate);
     }
@@ -548,16 +559,14 @@ class Elaborator {
     for (size_t k = 0; k < m->params.size(); ++k) {
       const sstar::ParamSpec& p = m->params[k];
       ir::Argument& a = args[k];
-      a.param = kn->params[k].first;
-      a.slot = kn->params[k].second;
+      const Known::Param& kp = kn->params[k];
+      a.param = kp.name;
+      a.slot = kp.slot;
       const ast::Arg* arg = k < c.args.size() ? &c.args[k] : nullptr;
       if (arg == nullptr || arg->kind == ast::Arg::Kind::Empty) {
         a.kind = ir::Argument::Kind::Default;
         a.span = arg ? arg->span : c.close;
-        int slot = m->inputIndex(p.slot);
-        bool has_default = p.default_number.has_value() ||
-                           (slot >= 0 && !m->inputs[static_cast<size_t>(slot)].default_rep.empty());
-        if (!has_default) {
+        if (!kp.has_default) {
           diags_.error(arg ? (arg->span.begin == arg->span.end ? c.close : arg->span) : c.close,
                        "argument '" + p.name + "' of " + who() + " has no default; give " +
                            kindsText(p.kinds));
@@ -567,7 +576,7 @@ class Elaborator {
       }
       a.span = arg->span;
       a.text = graph_.keep(diags_.source().slice(arg->span));
-      if (!resolveArgument(*m, p, *arg, a)) ok = false;
+      if (!resolveArgument(*m, p, kp.input, *arg, a)) ok = false;
     }
     if (ok) {
       r.known = kn;
@@ -604,9 +613,9 @@ class Elaborator {
     return true;
   }
 
-  bool slotTypeOk(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p,
+  /// `slot`: the parameter's input (Known::Param::input).
+  bool slotTypeOk(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p, int slot,
                   const RepresentationInfo& rep, Span span) {
-    int slot = m.inputIndex(p.slot);
     if (slot < 0) return true;
     const std::string& want = m.inputs[static_cast<size_t>(slot)].type;
     if (want.empty() || want == rep.type) return true;
@@ -615,7 +624,7 @@ class Elaborator {
     return false;
   }
 
-  bool resolveArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p,
+  bool resolveArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p, int input,
                        const ast::Arg& arg, ir::Argument& a) {
     if (arg.kind == ast::Arg::Kind::Number) {
       return numberArgument(m, p, arg.number.value, arg.number.unit, arg.span,
@@ -633,7 +642,7 @@ class Elaborator {
         return false;
       }
       const RepresentationInfo* rep = catalog_.findRepresentation(s->representation);
-      if (rep && !slotTypeOk(m, p, *rep, arg.span)) return false;
+      if (rep && !slotTypeOk(m, p, input, *rep, arg.span)) return false;
       a.representation = graph_.keep(rep ? rep->name : s->representation);
       if (s->kind == SymbolInfo::Kind::Field) {
         a.kind = ir::Argument::Kind::Field;
@@ -659,7 +668,7 @@ class Elaborator {
                                  "'");
       return false;
     }
-    if (!slotTypeOk(m, p, *rep, arg.span)) return false;
+    if (!slotTypeOk(m, p, input, *rep, arg.span)) return false;
     a.representation = graph_.keep(rep->name);
     a.kind = ir::Argument::Kind::Representation;
     if (!arg.field.empty()) {
@@ -1046,7 +1055,7 @@ class Elaborator {
           link(ir::Relation::FollowedBy, p, entry, e.span, delay);
         }
       }
-      previous = s.exits;
+      previous = std::move(s.exits);
       if (!s.terminates && ends) stuck = &e;
       ends = ends && s.terminates;
     }
@@ -1057,10 +1066,7 @@ class Elaborator {
   /// One operand of a connector or list: a single node, wrapping a composite
   /// in an anonymous group.
   ir::NodeId operandNode(const Element& e, ir::NodeId parent) {
-    if (atomic(e)) {
-      Step s = lower(e, parent);
-      return s.entries.front().node;
-    }
+    if (atomic(e)) return lowerAtom(e, parent);
     const std::array<const Element*, 1> one = {&e};
     ir::NodeId gnode = newGroup(ir::NodeKind::Phase, "", e.span, parent, directMembers(one));
     bool ends = lowerSequence(one, gnode, g_->node(gnode).begin, g_->node(gnode).finish);
@@ -1069,37 +1075,38 @@ class Elaborator {
     return gnode;
   }
 
+  /// The one node of an atomic element: a call, or a use of a phase or while
+  /// (or a definition used where it stands). No Step: most atoms are
+  /// operands of a connector or a list, which want only the node.
+  ir::NodeId lowerAtom(const Element& e, ir::NodeId parent) {
+    switch (e.kind) {
+      case Element::Kind::Call:
+        return behaviourNode(e.call, parent, false);
+      case Element::Kind::Use:
+        return instantiate(*use_binding_.at(e.index), e.span, parent);
+      default: {
+        const uint32_t key = e.phase ? e.phase->index : e.while_block->index;
+        return instantiate(*def_of_ast_.at(key), e.span, parent);
+      }
+    }
+  }
+
+  // The steps below are filled in place (push_back into a fresh Step), not
+  // assigned from temporaries: lowering makes one per element.
   Step lower(const Element& e, ir::NodeId parent) {
     Step s;
+    if (atomic(e)) {
+      const ir::NodeId n = lowerAtom(e, parent);
+      s.entries.push_back({n, 0});
+      s.exits.push_back(n);
+      s.terminates = terminates(n);
+      return s;
+    }
     switch (e.kind) {
-      case Element::Kind::Call: {
-        ir::NodeId n = behaviourNode(e.call, parent, false);
-        s.entries = {{n, 0}};
-        s.exits = {n};
-        s.terminates = terminates(n);
-        return s;
-      }
-      case Element::Kind::Use: {
-        const Def* d = use_binding_.at(e.index);
-        ir::NodeId n = instantiate(*d, e.span, parent);
-        s.entries = {{n, 0}};
-        s.exits = {n};
-        s.terminates = terminates(n);
-        return s;
-      }
-      case Element::Kind::Phase:
-      case Element::Kind::While: {
-        const uint32_t key = e.phase ? e.phase->index : e.while_block->index;
-        ir::NodeId n = instantiate(*def_of_ast_.at(key), e.span, parent);
-        s.entries = {{n, 0}};
-        s.exits = {n};
-        s.terminates = terminates(n);
-        return s;
-      }
       case Element::Kind::StartList: {
         Few<ir::NodeId> nodes;
         for (const auto& i : e.items) nodes.push_back(operandNode(*i, parent));
-        s.entries = {{nodes.front(), 0}};
+        s.entries.push_back({nodes.front(), 0});
         for (size_t k = 1; k < nodes.size(); ++k)
           link(ir::Relation::StartsWith, nodes.front(), nodes[k], e.span);
         for (ir::NodeId n : nodes) s.terminates = s.terminates && terminates(n);
@@ -1110,6 +1117,8 @@ class Elaborator {
         return lowerEndList(e, parent);
       case Element::Kind::Binary:
         return lowerBinary(e, parent);
+      default:
+        break;  // the atoms, above
     }
     return s;
   }
@@ -1134,7 +1143,7 @@ class Elaborator {
         s.entries.emplace_back(n, delay);
       }
     } else {
-      s.entries = {{nodes.front(), 0}};
+      s.entries.push_back({nodes.front(), 0});
       for (size_t k = 1; k < nodes.size(); ++k)
         link(ir::Relation::StartsWith, nodes.front(), nodes[k], e.span);
     }
@@ -1152,20 +1161,21 @@ class Elaborator {
     ir::NodeId a = operandNode(*e.items[0], parent);
     ir::NodeId b = operandNode(*e.items[1], parent);
     bool ta = terminates(a), tb = terminates(b);
-    s.exits = {a, b};
+    s.exits.push_back(a);
+    s.exits.push_back(b);
     switch (e.connector) {
       case ast::Connector::StartsWith:
-        s.entries = {{a, 0}};
+        s.entries.push_back({a, 0});
         link(ir::Relation::StartsWith, a, b, e.connector_span);
         s.terminates = ta && tb;
         break;
       case ast::Connector::Within:
-        s.entries = {{b, 0}};
+        s.entries.push_back({b, 0});
         link(ir::Relation::Within, a, b, e.connector_span);
         s.terminates = ta;  // b is stopped when a ends
         break;
       case ast::Connector::During:
-        s.entries = {{b, 0}};
+        s.entries.push_back({b, 0});
         link(ir::Relation::During, a, b, e.connector_span);
         s.terminates = ta && tb;
         break;
@@ -1175,19 +1185,19 @@ class Elaborator {
           std::string error;
           delay = convertUnit(e.delay->value, e.delay->unit, "s", error).value_or(0);
         }
-        s.entries = {{b, 0}};
+        s.entries.push_back({b, 0});
         link(ir::Relation::StartsAfter, a, b, e.connector_span, delay);
         s.terminates = ta && tb;
         break;
       }
       case ast::Connector::EndsWith:
-        s.entries = {{a, 0}};
+        s.entries.push_back({a, 0});
         link(ir::Relation::StartsWith, a, b, e.connector_span);
         link(ir::Relation::EndsWith, a, b, e.connector_span);
         s.terminates = tb;  // a is stopped when b ends
         break;
       case ast::Connector::EndsDuring:
-        s.entries = {{a, 0}};
+        s.entries.push_back({a, 0});
         link(ir::Relation::StartsWith, a, b, e.connector_span);
         link(ir::Relation::EndsDuring, a, b, e.connector_span);
         s.terminates = tb;

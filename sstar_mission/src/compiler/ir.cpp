@@ -1,6 +1,7 @@
 #include "sstar_mission/ir.h"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -724,24 +726,22 @@ class Graph::Store {
   ArgumentList keep(std::vector<Argument>& arguments) {
     const size_t n = arguments.size();
     if (n == 0) return {};
-    std::vector<Argument>& c = room(n);
-    const size_t at = c.size();
-    for (Argument& a : arguments) {
+    Argument* to = room(n);
+    for (size_t k = 0; k < n; ++k) {
+      Argument& a = arguments[k];
       for (std::string_view* s :
            {&a.param, &a.slot, &a.representation, &a.field, &a.symbol, &a.text}) {
         *s = text(*s);
       }
-      c.push_back(a);
+      new (to + k) Argument(a);
     }
-    return ArgumentList::view(c.data() + at, n);
+    return ArgumentList::view(to, n);
   }
   ArgumentList make(size_t n, Argument*& out) {
     out = nullptr;
     if (n == 0) return {};
-    std::vector<Argument>& c = room(n);
-    const size_t at = c.size();
-    c.resize(at + n);  // within the reserved capacity: nothing moves
-    out = c.data() + at;
+    out = room(n);
+    for (size_t k = 0; k < n; ++k) new (out + k) Argument();
     return ArgumentList::view(out, n);
   }
 
@@ -751,23 +751,40 @@ class Graph::Store {
 
   size_t heapBytes() const {
     size_t b = chunks_.capacity() * sizeof(chunks_[0]) + text_.heapBytes();
-    for (const auto& c : chunks_) b += c.capacity() * sizeof(Argument);
+    for (const auto& c : chunks_) b += c.capacity * sizeof(Argument);
     return b;
   }
 
  private:
-  /// A chunk with room for n more.
-  std::vector<Argument>& room(size_t n) {
-    if (chunks_.empty() || chunks_.back().capacity() - chunks_.back().size() < n) {
-      chunks_.emplace_back();
-      chunks_.back().reserve(std::max(kChunk, n));
+  // Raw storage, each argument constructed as it is handed out (a vector's
+  // resize cost a call and its checks per behaviour call). Arguments are
+  // trivially destructible, so a chunk is freed without destroying them.
+  static_assert(std::is_trivially_destructible_v<Argument>, "freed without destroying them");
+  struct Free {
+    void operator()(Argument* p) const { ::operator delete(p); }
+  };
+  struct Chunk {
+    std::unique_ptr<Argument, Free> data;
+    size_t size = 0, capacity = 0;
+  };
+  /// Room for n more, contiguous, taken from the last chunk (or a new one).
+  Argument* room(size_t n) {
+    if (chunks_.empty() || chunks_.back().capacity - chunks_.back().size < n) {
+      const size_t capacity = std::max(kChunk, n);
+      chunks_.push_back(
+          Chunk{std::unique_ptr<Argument, Free>(
+                    static_cast<Argument*>(::operator new(capacity * sizeof(Argument)))),
+                0, capacity});
     }
-    return chunks_.back();
+    Chunk& c = chunks_.back();
+    Argument* at = c.data.get() + c.size;
+    c.size += n;
+    return at;
   }
-  // 256 arguments: a 38 KiB chunk, below malloc's mmap threshold.
+  // 256 arguments: a 30 KiB chunk, below malloc's mmap threshold.
   static constexpr size_t kChunk = 256;
 
-  std::vector<std::vector<Argument>> chunks_;
+  std::vector<Chunk> chunks_;
   TextChunks text_;
 };
 
@@ -1183,19 +1200,51 @@ void Graph::assignIds() {
   }
 }
 
+/// An owned list's arguments, behind their reference count.
+struct ArgumentList::Block {
+  mutable std::atomic<size_t> refs{1};
+  size_t size = 0;
+  Argument* arguments() { return reinterpret_cast<Argument*>(this + 1); }
+};
+
 ArgumentList::ArgumentList(std::vector<Argument> arguments) {
   if (arguments.empty()) return;
-  owned_ = std::make_shared<const std::vector<Argument>>(std::move(arguments));
-  data_ = owned_->data();
-  size_ = static_cast<uint32_t>(owned_->size());
+  void* raw = ::operator new(sizeof(Block) + arguments.size() * sizeof(Argument));
+  Block* b = new (raw) Block;
+  b->size = arguments.size();
+  Argument* to = b->arguments();
+  for (size_t i = 0; i < arguments.size(); ++i) new (to + i) Argument(arguments[i]);
+  data_ = to;
+  size_ = static_cast<uint32_t>(arguments.size());
+  owned_ = true;
+}
+
+ArgumentList::Block* ArgumentList::block() const {
+  static_assert(std::is_trivially_destructible_v<Argument>, "freed without destroying them");
+  static_assert(sizeof(Block) % alignof(Argument) == 0, "the arguments follow the block");
+  return reinterpret_cast<Block*>(const_cast<Argument*>(data_)) - 1;
+}
+
+void ArgumentList::retain() const { block()->refs.fetch_add(1, std::memory_order_relaxed); }
+
+void ArgumentList::release() {
+  Block* b = block();
+  if (b->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+    b->~Block();
+    ::operator delete(b);
+  }
+  data_ = nullptr;
+  size_ = 0;
+  owned_ = false;
 }
 
 size_t ArgumentList::ownedHeapBytes() const {
   if (!owned_) return 0;
-  // The shared block: the vector with its control block, then its elements
-  // (whose strings are views of text kept elsewhere).
-  const size_t b = sizeof(*owned_) + 2 * sizeof(long) + owned_->capacity() * sizeof(Argument);
-  return b / static_cast<size_t>(owned_.use_count());
+  // The shared block: its count, then its elements (whose strings are views
+  // of text kept elsewhere).
+  const Block* b = block();
+  const size_t bytes = sizeof(Block) + b->size * sizeof(Argument);
+  return bytes / std::max<size_t>(1, b->refs.load(std::memory_order_relaxed));
 }
 
 Graph::Store& Graph::store() {
