@@ -595,6 +595,10 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
   }
   const BehaviourManifest& m = entry->manifest;
   const std::string& id = cfg.id;
+  // For the lookup and the insert below; the slot is asked for now, so that
+  // the checks and the number representations are made while it comes.
+  const uint64_t id_hash = by_id_.hash(id);
+  by_id_.prefetch(id_hash);
   // Only for messages: made when one is thrown.
   auto where = [&] { return "instance '" + id + "' of " + behaviour; };
   if (cfg.arguments.size() > m.params.size() || cfg.numbers.size() > m.params.size()) {
@@ -685,7 +689,13 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
   if (cfg.period && (cfg.period->count() <= 0 || *cfg.period > seconds(1e6))) {
     throw ConfigError(where() + ": the period must be positive and at most 1e6 s");
   }
-  const uint64_t id_hash = by_id_.hash(id);  // for this lookup and the insert below
+  // The numbers' slots too, for their inserts after the factory has run.
+  SmallVector<uint64_t, 4> number_hashes;
+  for (size_t k = 0; k < numbers.size(); ++k) {
+    const uint64_t h = reps_.hash(numbers[k]->name());
+    reps_.prefetch(h);
+    number_hashes.push_back(h);
+  }
   auto no_group = [&] {
     throw ConfigError(where() + ": no group " + std::to_string(cfg.group) +
                       " (unknown, or removed or being removed)");
@@ -723,7 +733,7 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
   if (!by_id_.insert(inst, id_hash))
     fail("an instance with id '" + inst->id() + "' already exists");
   for (size_t k = 0; k < numbers.size(); ++k) {
-    if (reps_.insert(numbers[k])) continue;
+    if (reps_.insert(numbers[k], number_hashes[k])) continue;
     for (size_t j = 0; j < k; ++j) reps_.erase(numbers[j]->name());
     by_id_.erase(inst->id());
     fail("instance '" + inst->id() + "' of " + behaviour + ": representation '" +

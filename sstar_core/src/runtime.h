@@ -269,6 +269,17 @@ class NameTable {
     if (2 * n > slots_.size()) grow(2 * n);
   }
   size_t size() const { return size_; }
+  /// Asks for the slot where a lookup or insert of hash `h` starts, some
+  /// work ahead of it: in a table of millions of slots it is a cache miss
+  /// (and a TLB miss), which the work in between then hides. Needs no lock:
+  /// it reads only the slots' address and mask as last published (relaxed
+  /// atomics), and prefetching a stale address is harmless, a hint.
+  void prefetch(uint64_t h) const {
+    const char* base = hint_slots_.load(std::memory_order_relaxed);
+    if (base != nullptr) {
+      __builtin_prefetch(base + (h & hint_mask_.load(std::memory_order_relaxed)) * sizeof(Slot));
+    }
+  }
   template <class F>
   void forEach(F&& f) const {
     for (const Slot& s : slots_) {
@@ -294,10 +305,14 @@ class NameTable {
       while (slots_[i].hash != 0) i = (i + 1) & mask_;
       slots_[i] = std::move(o);
     }
+    hint_slots_.store(reinterpret_cast<const char*>(slots_.data()), std::memory_order_relaxed);
+    hint_mask_.store(mask_, std::memory_order_relaxed);
   }
   std::vector<Slot> slots_;
   size_t mask_ = 0;
   size_t size_ = 0;
+  std::atomic<const char*> hint_slots_{nullptr};  ///< for prefetch()
+  std::atomic<size_t> hint_mask_{0};
 };
 
 /// Wakes waitIdle() callers; cheap when nobody waits.

@@ -55,9 +55,80 @@ struct Def {
   const ast::WhileDef* while_block = nullptr;
   Span name_span;
   uint64_t size = 0;   ///< nodes of its body when inlined (without its own group nodes)
+  size_t direct = 0;   ///< direct members of its group (see directMembers), ensures included
   bool bad = false;    ///< has errors or is too big: uses are not reported again
   const char* kind() const { return phase ? "phase" : "while"; }
   const ast::Sequence& body() const { return phase ? phase->body : while_block->body; }
+};
+
+/// The definitions visible at one point, by name: open addressing with
+/// linear probing over (hash, definition) slots. A mission of 100k phases
+/// looks names up 200k times, and a node-based map costs a chain of cache
+/// misses per lookup (bucket, node, key); here it is the slot, and the
+/// definition whose name (in place, short names need no heap) is compared.
+class DefTable {
+ public:
+  void reserve(size_t n) {
+    size_t want = 16;
+    while (want < n * 2) want *= 2;
+    if (want > slots_.size()) rehash(want);
+  }
+  Def* find(std::string_view name) const {
+    if (slots_.empty()) return nullptr;
+    const size_t h = std::hash<std::string_view>()(name);
+    for (size_t i = h & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.def == nullptr) return nullptr;
+      if (s.hash == h && s.def->name == name) return s.def;
+    }
+  }
+  /// Enters `d` under its name, replacing what was there; returns what it
+  /// replaced (null if the name was new).
+  Def* put(Def* d) {
+    if ((size_ + 1) * 2 > slots_.size()) rehash(slots_.empty() ? 16 : slots_.size() * 2);
+    const size_t h = std::hash<std::string_view>()(d->name);
+    for (size_t i = h & mask_;; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.def == nullptr) {
+        s = {h, d};
+        ++size_;
+        return nullptr;
+      }
+      if (s.hash == h && s.def->name == d->name) return std::exchange(s.def, d);
+    }
+  }
+  template <class F>
+  void forEach(F f) const {
+    for (const Slot& s : slots_) {
+      if (s.def != nullptr) f(*s.def);
+    }
+  }
+  /// Asks for the slot where `name` starts probing, ahead of a find() or
+  /// put(): in a big table it is a cache miss, and the work in between
+  /// hides it.
+  void prefetch(std::string_view name) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[std::hash<std::string_view>()(name) & mask_]);
+  }
+
+ private:
+  struct Slot {
+    size_t hash;
+    Def* def;
+  };
+  void rehash(size_t capacity) {
+    std::vector<Slot> old(capacity, Slot{0, nullptr});
+    old.swap(slots_);
+    mask_ = capacity - 1;
+    for (const Slot& s : old) {
+      if (s.def == nullptr) continue;
+      size_t i = s.hash & mask_;
+      while (slots_[i].def != nullptr) i = (i + 1) & mask_;
+      slots_[i] = s;
+    }
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  size_t size_ = 0;
 };
 
 /// What every call of one behaviour shares, made the first time it is
@@ -71,10 +142,57 @@ struct Known {
     std::string_view name, slot;  ///< its name and the input slot it binds
     int input = -1;               ///< the slot's index in the manifest's inputs, or -1
     bool has_default = false;     ///< an empty or omitted argument is allowed
+    const UnitInfo* unit = nullptr;  ///< its unit, if the unit table has it
   };
   std::vector<Param> params;
   std::optional<double> duration_estimate;  ///< seconds
   bool prohibited = false;  ///< some ensure clause prohibits it (set in pass 1)
+};
+
+/// Values by name, the names views that outlive the map: open addressing
+/// like DefTable, for the lookup every call makes of its behaviour's name
+/// (a node-based map divides by a prime and chases a node for it).
+template <class T>
+class ViewMap {
+ public:
+  T* find(std::string_view key) const {
+    if (slots_.empty()) return nullptr;
+    const size_t h = std::hash<std::string_view>()(key);
+    for (size_t i = h & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.value == nullptr) return nullptr;
+      if (s.hash == h && s.key == key) return s.value;
+    }
+  }
+  /// Enters `value` under `key` (not there yet).
+  void insert(std::string_view key, T* value) {
+    if ((size_ + 1) * 2 > slots_.size()) rehash(slots_.empty() ? 16 : slots_.size() * 2);
+    place(Slot{std::hash<std::string_view>()(key), key, value});
+    ++size_;
+  }
+
+ private:
+  struct Slot {
+    size_t hash = 0;
+    std::string_view key;
+    T* value = nullptr;
+  };
+  void place(const Slot& s) {
+    size_t i = s.hash & mask_;
+    while (slots_[i].value != nullptr) i = (i + 1) & mask_;
+    slots_[i] = s;
+  }
+  void rehash(size_t capacity) {
+    std::vector<Slot> old(capacity);
+    old.swap(slots_);
+    mask_ = capacity - 1;
+    for (const Slot& s : old) {
+      if (s.value != nullptr) place(s);
+    }
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  size_t size_ = 0;
 };
 
 /// A call resolved once; every inlined copy of it shares what is here (a
@@ -178,6 +296,7 @@ class Elaborator {
     def_of_ast_.assign(m.definitions, nullptr);
     ensures_.resize(m.definitions);
     table_.reserve(m.definitions);
+    defs_.reserve(m.definitions);
     g_ = &graph_;
     // Pass 1.
     for (const auto& d : m.declarations) {
@@ -318,20 +437,28 @@ class Elaborator {
     (void)site;
     const ast::Name& name = p ? p->name : w->name;
     if (name.words.empty()) return nullptr;
-    auto def = std::make_unique<Def>();
-    def->name = name.words.front();
-    def->kept_name = graph_.keep(def->name);
-    def->phase = p;
-    def->while_block = w;
-    def->name_span = name.span;
-    Def* d = def.get();
-    defs_.push_back(std::move(def));
+    // At most one per definition in the tree, which run() reserved, so the
+    // pointers to them stay valid.
+    if (defs_.size() == defs_.capacity()) {
+      throw std::logic_error("elaborate: more definitions than the parser counted");
+    }
+    Def* d = &defs_.emplace_back();
+    d->name = name.words.front();
+    d->kept_name = graph_.keep(d->name);
+    d->phase = p;
+    d->while_block = w;
+    d->name_span = name.span;
     def_of_ast_.at(p ? p->index : w->index) = d;
 
+    table_.prefetch(d->name);  // put() below, after the body
     size_t errors_before = diags_.errorCount();
     defining_.push_back(d);
     uint64_t size = checkSequence(d->body());
     if (w) size = addSat(size, checkEnsure(*w));
+    // Counted now, while the body is in cache: pass 2 would read every
+    // element once more, only to reserve the members.
+    d->direct = directMembers(d->body().items) +
+                (w && ensures_[w->index] ? ensures_[w->index]->behaviours.size() : 0);
     defining_.pop_back();
     d->size = size;
     d->bad = diags_.errorCount() > errors_before;
@@ -347,17 +474,11 @@ class Elaborator {
       oversized_reported_ = true;
     }
 
-    auto it = table_.find(d->name);
-    if (it != table_.end()) {
+    if (const Def* earlier = table_.put(d)) {
       Diagnostic& diag = diags_.warning(
-          name.span, "redefinition of " + std::string(it->second->kind()) + " '" + d->name +
+          name.span, "redefinition of " + std::string(earlier->kind()) + " '" + d->name +
                          "': uses after this point mean this definition");
-      Diagnostics::note(diag, it->second->name_span, "the earlier definition is here");
-    }
-    if (it != table_.end()) {
-      it->second = d;
-    } else {
-      table_.emplace(d->name, d);
+      Diagnostics::note(diag, earlier->name_span, "the earlier definition is here");
     }
     return d;
   }
@@ -365,6 +486,9 @@ class Elaborator {
   // --- pass 1: checks and sizes ------------------------------------------------
   uint64_t checkSequence(const ast::Sequence& s) {
     uint64_t size = 0;
+    for (const auto& e : s.items) {
+      if (e->kind == Element::Kind::Use) table_.prefetch(e->use.words.front());
+    }
     for (const auto& e : s.items) size = addSat(size, check(*e, false));
     return size;
   }
@@ -417,9 +541,10 @@ class Elaborator {
 
   uint64_t checkUse(const Element& e) {
     ++uses_;
-    const std::string name(e.use.words.front());
+    const std::string_view key = e.use.words.front();
     for (const Def* d : defining_) {
-      if (d->name == name) {
+      if (d->name == key) {
+        const std::string name(key);
         Diagnostic& diag = diags_.error(
             e.use.span, std::string(d->kind()) + " '" + name + "' uses itself; phases and " +
                             "whiles are inlined, so they cannot be recursive");
@@ -427,11 +552,11 @@ class Elaborator {
         return 0;
       }
     }
-    auto it = table_.find(name);
-    if (it != table_.end()) {
-      use_binding_.at(e.index) = it->second;
-      return it->second->bad ? 0 : addSat(it->second->size, kGroupNodes);
+    if (Def* d = table_.find(key)) {
+      use_binding_.at(e.index) = d;
+      return d->bad ? 0 : addSat(d->size, kGroupNodes);
     }
+    const std::string name(key);
     if (!collected_) collectDefinitions(*mission_);
     auto later = all_definitions_.find(name);
     if (later != all_definitions_.end()) {
@@ -443,7 +568,7 @@ class Elaborator {
     }
     Diagnostic& diag = diags_.error(e.use.span, "unknown phase or while '" + name + "'");
     std::vector<std::string> names;
-    for (const auto& [n, d] : table_) names.emplace_back(n);
+    table_.forEach([&](const Def& d) { names.push_back(d.name); });
     std::sort(names.begin(), names.end());
     std::string guess = didYouMean(name, names);
     if (!guess.empty()) {
@@ -473,6 +598,7 @@ class Elaborator {
         kp.name = graph_.keep(p.name);
         kp.slot = p.slot == p.name ? kp.name : graph_.keep(p.slot);
         kp.input = m->inputIndex(p.slot);
+        kp.unit = findUnit(p.unit);
         kp.has_default =
             p.default_number.has_value() ||
             (kp.input >= 0 && !m->inputs[static_cast<size_t>(kp.input)].default_rep.empty());
@@ -489,13 +615,12 @@ class Elaborator {
     // are remembered (by their text, which decides the lookup).
     const bool one = name.words.size() == 1;
     if (one) {
-      auto it = found_.find(name.words.front());
-      if (it != found_.end()) return it->second;
+      if (Known* k = found_.find(name.words.front())) return k;
     }
     const sstar::BehaviourManifest* m = catalog_.findBehaviour(name.text());
     if (m) {
       Known* k = &known(m);
-      if (one) found_.emplace(name.words.front(), k);
+      if (one) found_.insert(name.words.front(), k);
       return k;
     }
     Diagnostic& diag = diags_.error(where, "unknown behaviour '" + name.text() + "'");
@@ -507,7 +632,7 @@ class Elaborator {
     if (!guess.empty()) {
       auto at = std::find(keys.begin(), keys.end(), guess) - keys.begin();
       Diagnostics::note(diag, where, "did you mean '" + names[at] + "'?");
-    } else if (name.words.size() == 1 && table_.count(name.words.front())) {
+    } else if (name.words.size() == 1 && table_.find(name.words.front()) != nullptr) {
       Diagnostics::note(
           diag, where,
           "'" + std::string(name.words.front()) + "' is a phase or while: use it without '()'");
@@ -576,7 +701,7 @@ class Elaborator {
       }
       a.span = arg->span;
       a.text = graph_.keep(diags_.source().slice(arg->span));
-      if (!resolveArgument(*m, p, kp.input, *arg, a)) ok = false;
+      if (!resolveArgument(*m, p, kp, *arg, a)) ok = false;
     }
     if (ok) {
       r.known = kn;
@@ -590,12 +715,27 @@ class Elaborator {
     return r;
   }
 
-  bool numberArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p, double value,
-                      std::string_view unit, Span span, Span unit_span, ir::Argument& a) {
+  bool numberArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p,
+                      const Known::Param& kp, double value, std::string_view unit, Span span,
+                      Span unit_span, ir::Argument& a) {
     if ((p.kinds & sstar::kNumberArg) == 0) {
       diags_.error(span, "argument '" + p.name + "' of '" + m.name + "' takes " +
                              kindsText(p.kinds) + ", not a number");
       return false;
+    }
+    // The common case, without looking the parameter's unit up again: no
+    // unit, or one of the parameter's dimension. The arithmetic is
+    // convertUnit's and then toSI's, so the value is the same to the bit.
+    if (const UnitInfo* to = kp.unit) {
+      const UnitInfo* from = unit.empty() ? nullptr : findUnit(unit);
+      if (unit.empty() || (from != nullptr && std::strcmp(from->dimension, to->dimension) == 0)) {
+        const double v = unit.empty() ? value : value * from->to_si / to->to_si;
+        if (std::isfinite(v)) {
+          a.kind = ir::Argument::Kind::Number;
+          a.value = v * to->to_si;
+          return true;
+        }
+      }
     }
     std::string error;
     auto v = convertUnit(value, unit, p.unit, error);
@@ -624,17 +764,18 @@ class Elaborator {
     return false;
   }
 
-  bool resolveArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p, int input,
-                       const ast::Arg& arg, ir::Argument& a) {
+  bool resolveArgument(const sstar::BehaviourManifest& m, const sstar::ParamSpec& p,
+                       const Known::Param& kp, const ast::Arg& arg, ir::Argument& a) {
+    const int input = kp.input;
     if (arg.kind == ast::Arg::Kind::Number) {
-      return numberArgument(m, p, arg.number.value, arg.number.unit, arg.span,
+      return numberArgument(m, p, kp, arg.number.value, arg.number.unit, arg.span,
                             arg.number.unit_span, a);
     }
     const std::string name(arg.name.words.front());
     if (const SymbolInfo* s = catalog_.findSymbol(name); s && arg.field.empty()) {
       a.symbol = graph_.keep(s->name);
       if (s->kind == SymbolInfo::Kind::Number) {
-        return numberArgument(m, p, s->number, s->unit, arg.span, arg.span, a);
+        return numberArgument(m, p, kp, s->number, s->unit, arg.span, arg.span, a);
       }
       if ((p.kinds & (sstar::kSymbolArg | sstar::kRepresentationArg)) == 0) {
         diags_.error(arg.span, "argument '" + p.name + "' of '" + m.name + "' takes " +
@@ -1223,9 +1364,7 @@ class Elaborator {
   ir::NodeId instantiate(const Def& d, Span use_span, ir::NodeId parent) {
     ir::NodeKind kind = d.phase ? ir::NodeKind::Phase : ir::NodeKind::While;
     const auto& items = d.body().items;
-    const size_t ensures = d.while_block ? ensures_.at(d.while_block->index)->behaviours.size() : 0;
-    ir::NodeId gnode =
-        newGroup(kind, d.kept_name, use_span, parent, directMembers(items) + ensures);
+    ir::NodeId gnode = newGroup(kind, d.kept_name, use_span, parent, d.direct);
     ir::NodeId begin = g_->node(gnode).begin;
     ir::NodeId finish = g_->node(gnode).finish;
     bool ends = lowerSequence(items, gnode, begin, finish);
@@ -1306,9 +1445,9 @@ class Elaborator {
   ElaborateLimits limits_;
   ir::Graph* g_ = nullptr;
 
-  std::vector<std::unique_ptr<Def>> defs_;
-  /// The definitions visible at this point, by name (views of Def::name).
-  std::unordered_map<std::string_view, Def*> table_;
+  std::vector<Def> defs_;  ///< reserved for every definition in the tree: never moves
+  /// The definitions visible at this point, by name.
+  DefTable table_;
   std::unordered_map<std::string, std::vector<Span>> all_definitions_;
   const ast::Mission* mission_ = nullptr;
   bool collected_ = false;  ///< all_definitions_ is filled
@@ -1320,7 +1459,7 @@ class Elaborator {
   std::vector<std::unique_ptr<ResolvedEnsure>> ensures_;  // by WhileDef::index
   size_t resolved_calls_ = 0;
   /// One-word behaviour names found in the catalog (views of the source).
-  std::unordered_map<std::string_view, Known*> found_;
+  ViewMap<Known> found_;
   /// By manifest, what its calls share.
   std::unordered_map<const sstar::BehaviourManifest*, std::unique_ptr<Known>> known_;
   /// The graph; pass 1 keeps the calls' arguments in it.

@@ -1108,6 +1108,7 @@ void Graph::assignIds() {
   static const Segment kStart = segment("start"), kEnd = segment("end");
   for (NodeId i = 0; i < n; ++i) {
     const Node& nd = nodes_[i];
+    if (i + 24 < n) __builtin_prefetch(&nodes_[i + 24]);
     key[i] = nd.parent < i ? nd.parent : n;
     if (nd.kind == NodeKind::Start) {
       seg[i] = kStart;
@@ -1183,6 +1184,7 @@ void Graph::assignIds() {
   if (start < n) nodes_[start].id = "start";
   if (end < n) nodes_[end].id = "end";
   for (NodeId i = 0; i < n; ++i) {
+    if (i + 24 < n) __builtin_prefetch(&nodes_[i + 24], 1);
     if (pseudo[i]) continue;
     Node& nd = nodes_[i];
     const std::string_view own = seg[i].text;
