@@ -570,6 +570,10 @@ BehaviourInstance& Network::addInstance(const std::string& behaviour,
   return rt_->addInstance(behaviour, config, nullptr);
 }
 
+void Network::expectInstance(std::string_view id) const noexcept {
+  rt_->by_id_.prefetch(rt_->by_id_.hash(id));
+}
+
 namespace detail {
 
 BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const InstanceConfig& cfg,

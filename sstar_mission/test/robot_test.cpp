@@ -197,9 +197,11 @@ TEST(Robot, AMastCommandStoppedShortByALimitStillEnds) {
 }
 
 // A mast that reports its state but ignores the first `ignored` commands
-// (lost before the robot listened); then it jumps to the target.
-int mastCommandsUntilEnd(FakeRover& r, BehaviourInstance& b, int ignored) {
-  const uint64_t v0 = r.reps.mast->version();
+// (lost before the robot listened); then it jumps to the target. `v0` is the
+// mast command's version before `b` was activated (read after, it might
+// already count the first command, which a worker sends as soon as `b` is
+// activated).
+int mastCommandsUntilEnd(FakeRover& r, BehaviourInstance& b, int ignored, uint64_t v0) {
   for (int i = 0; i < 1000 && !b.status().ended(); ++i) {
     r.net->runFor(seconds(0.01));
     MastState s = r.reps.mast_state->get();
@@ -213,8 +215,9 @@ int mastCommandsUntilEnd(FakeRover& r, BehaviourInstance& b, int ignored) {
 TEST(Robot, AMastCommandThatIsLostIsSentAgain) {
   FakeRover r;
   auto& raise = r.add("RaiseMast", {0.35});
+  const uint64_t v0 = r.reps.mast->version();
   r.net->activate(raise);
-  EXPECT_EQ(mastCommandsUntilEnd(r, raise, 1), 2);
+  EXPECT_EQ(mastCommandsUntilEnd(r, raise, 1, v0), 2);
   EXPECT_EQ(raise.status().lifecycle, BehaviourState::Succeeded);
   EXPECT_EQ(r.reps.mast_state->get().height, 0.35);
 }
@@ -222,8 +225,9 @@ TEST(Robot, AMastCommandThatIsLostIsSentAgain) {
 TEST(Robot, AMastThatNeverMovesFailsTheBehaviour) {
   FakeRover r;
   auto& raise = r.add("RaiseMast", {0.35});
+  const uint64_t v0 = r.reps.mast->version();
   r.net->activate(raise);
-  EXPECT_EQ(mastCommandsUntilEnd(r, raise, 1000), 4);  // the first and three more
+  EXPECT_EQ(mastCommandsUntilEnd(r, raise, 1000, v0), 4);  // the first and three more
   EXPECT_EQ(raise.status().lifecycle, BehaviourState::Failed);
   bool said_why = false;
   for (const auto& e : r.net->exceptions().since(0))

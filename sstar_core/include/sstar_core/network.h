@@ -107,6 +107,12 @@ class Network {
   /// the instance; a const config is copied from (and may be reused).
   BehaviourInstance& addInstance(const std::string& behaviour, InstanceConfig&& config = {});
   BehaviourInstance& addInstance(const std::string& behaviour, const InstanceConfig& config);
+  /// A hint, for a caller that adds many instances in a row (the mission
+  /// builder does, a few ahead): an instance of this id is about to be
+  /// added, so the network starts fetching the memory it will look at for
+  /// it (in a network of a million instances, a cache miss per lookup).
+  /// Changes nothing; any thread, no lock.
+  void expectInstance(std::string_view id) const noexcept;
   BehaviourInstance* instance(const std::string& id) const;
   std::vector<BehaviourInstance*> instances() const;
   std::vector<BehaviourInstance*> instancesOf(const std::string& behaviour) const;

@@ -27,7 +27,10 @@
 // running inside it and ends it.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <initializer_list>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -65,17 +68,137 @@ struct PlanInstance {
 };
 const char* roleName(PlanInstance::Role r);
 
+/// Instance indices (of NetworkPlan::instances): the interface of a
+/// std::vector<uint32_t> that a rule's lists need, with room for four in
+/// place. Almost every rule has one source and one target, and a plan of a
+/// million rules (and the planner's lists while it makes them) would
+/// otherwise be millions of small allocations.
+class IndexList {
+ public:
+  using value_type = uint32_t;
+  using size_type = size_t;
+  using iterator = uint32_t*;
+  using const_iterator = const uint32_t*;
+
+  IndexList() = default;
+  IndexList(std::initializer_list<uint32_t> values) { assign(values.begin(), values.end()); }
+  IndexList(const std::vector<uint32_t>& values) { assign(values.data(), values.data() + values.size()); }
+  IndexList(const IndexList& o) { assign(o.begin(), o.end()); }
+  IndexList(IndexList&& o) noexcept { take(o); }
+  IndexList& operator=(const IndexList& o) {
+    if (this != &o) assign(o.begin(), o.end());
+    return *this;
+  }
+  IndexList& operator=(IndexList&& o) noexcept {
+    if (this != &o) {
+      release();
+      take(o);
+    }
+    return *this;
+  }
+  IndexList& operator=(std::initializer_list<uint32_t> values) {
+    assign(values.begin(), values.end());
+    return *this;
+  }
+  ~IndexList() { release(); }
+
+  uint32_t* data() { return capacity_ > kInline ? heap_ : inline_; }
+  const uint32_t* data() const { return capacity_ > kInline ? heap_ : inline_; }
+  iterator begin() { return data(); }
+  iterator end() { return data() + size_; }
+  const_iterator begin() const { return data(); }
+  const_iterator end() const { return data() + size_; }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  uint32_t& operator[](size_t i) { return data()[i]; }
+  uint32_t operator[](size_t i) const { return data()[i]; }
+  uint32_t front() const { return data()[0]; }
+  uint32_t back() const { return data()[size_ - 1]; }
+
+  void clear() { size_ = 0; }
+  void reserve(size_t n) {
+    if (n > capacity_) grow(n);
+  }
+  void push_back(uint32_t v) {
+    if (size_ == capacity_) grow(size_t{capacity_} * 2);
+    data()[size_++] = v;
+  }
+  /// Inserts [first, last) before `at`; the iterators must not point into
+  /// this list.
+  template <class It>
+  iterator insert(const_iterator at, It first, It last) {
+    const size_t k = static_cast<size_t>(at - begin());
+    const size_t n = static_cast<size_t>(std::distance(first, last));
+    reserve(size_ + n);
+    uint32_t* d = data();
+    std::copy_backward(d + k, d + size_, d + size_ + n);
+    std::copy(first, last, d + k);
+    size_ += static_cast<uint32_t>(n);
+    return d + k;
+  }
+  iterator erase(const_iterator first, const_iterator last) {
+    uint32_t* d = data();
+    uint32_t* f = d + (first - d);
+    uint32_t* rest = std::copy(d + (last - d), d + size_, f);
+    size_ = static_cast<uint32_t>(rest - d);
+    return f;
+  }
+  friend bool operator==(const IndexList& a, const IndexList& b) {
+    return a.size_ == b.size_ && std::equal(a.begin(), a.end(), b.begin());
+  }
+  friend bool operator!=(const IndexList& a, const IndexList& b) { return !(a == b); }
+
+ private:
+  static constexpr uint32_t kInline = 4;
+  template <class It>
+  void assign(It first, It last) {
+    clear();
+    reserve(static_cast<size_t>(std::distance(first, last)));
+    for (; first != last; ++first) data()[size_++] = *first;
+  }
+  void grow(size_t n) {
+    const size_t capacity = std::max<size_t>(n, kInline * 2);
+    auto* to = new uint32_t[capacity];
+    std::copy(begin(), end(), to);
+    release();
+    heap_ = to;
+    capacity_ = static_cast<uint32_t>(capacity);
+  }
+  void release() {
+    if (capacity_ > kInline) delete[] heap_;
+    capacity_ = kInline;
+  }
+  /// Takes o's elements (this holds none); o is left empty.
+  void take(IndexList& o) {
+    size_ = o.size_;
+    capacity_ = o.capacity_;
+    if (o.capacity_ > kInline) {
+      heap_ = o.heap_;
+    } else {
+      std::copy(o.inline_, o.inline_ + o.size_, inline_);
+    }
+    o.size_ = 0;
+    o.capacity_ = kInline;
+  }
+  uint32_t size_ = 0;
+  uint32_t capacity_ = kInline;
+  union {
+    uint32_t inline_[kInline];
+    uint32_t* heap_;
+  };
+};
+
 /// A temporal rule between the plan's instances, which it names by their
 /// index in NetworkPlan::instances (a big plan has millions of rules: ids as
 /// strings in each would be most of its size and of the time to build it).
 struct PlanRule {
-  std::vector<uint32_t> sources;
+  IndexList sources;
   sstar::RuleEvent event = sstar::RuleEvent::Ended;
   sstar::RuleAction action = sstar::RuleAction::Activate;
-  std::vector<uint32_t> targets;
+  IndexList targets;
   double delay = 0;  ///< seconds
   sstar::RuleGuard guard = sstar::RuleGuard::Always;
-  std::vector<uint32_t> unless_activated;
+  IndexList unless_activated;
   std::string description;
 };
 

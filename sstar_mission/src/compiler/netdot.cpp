@@ -211,7 +211,7 @@ class NetDotWriter {
     return k;
   }
   /// The ids of the instances a rule names ("#k" for a dangling index).
-  std::string idsOf(const std::vector<uint32_t>& ks) const {
+  std::string idsOf(const IndexList& ks) const {
     std::vector<std::string> ids;
     for (uint32_t k : ks) {
       ids.push_back(k < plan_.instances.size() ? plan_.instances[k].id : "#" + std::to_string(k));

@@ -59,7 +59,7 @@ bool isGroup(const Node& n) { return n.kind == NodeKind::Phase || n.kind == Node
 
 constexpr uint32_t kNone = 0xffffffffu;
 
-using Ids = std::vector<uint32_t>;  // instance indices
+using Ids = IndexList;  // instance indices
 
 /// The parts joined, in one allocation (a plan has a description per rule).
 template <class... Parts>
@@ -455,7 +455,11 @@ class Planner {
         r.description += t.id;
         continue;
       }
+      // "a, b ; t", in one allocation (a million rules have one each).
+      size_t length = 3 + t.id.size();
+      for (uint32_t s : sources) length += id(s).size() + 2;
       std::string description;
+      description.reserve(length);
       for (uint32_t s : sources) {
         if (!description.empty()) description += ", ";
         description += id(s);
@@ -775,7 +779,15 @@ Instantiated build(Plan& plan, sstar::Network& net, sstar::GroupId group) {
   }
   // The representations arguments bind: a mission names a few, many times.
   std::unordered_map<std::string_view, std::shared_ptr<sstar::Representation>> reps;
-  for (auto& pi : plan.instances) {
+  // A few instances ahead, the network is told which ids come (it then
+  // fetches their slots in its id table while it adds the ones before).
+  constexpr size_t kAhead = 4;
+  for (size_t k = 0; k < std::min(kAhead, plan.instances.size()); ++k) {
+    net.expectInstance(plan.instances[k].id);
+  }
+  for (size_t at = 0; at < plan.instances.size(); ++at) {
+    auto& pi = plan.instances[at];
+    if (at + kAhead < plan.instances.size()) net.expectInstance(plan.instances[at + kAhead].id);
     sstar::InstanceConfig cfg;
     cfg.group = group;
     cfg.reactive = pi.reactive;
@@ -828,7 +840,8 @@ Instantiated build(Plan& plan, sstar::Network& net, sstar::GroupId group) {
   // vectors and the description keep their capacity from rule to rule
   // instead of being allocated for each of a million rules.
   sstar::TemporalRule t;
-  for (const auto& r : plan.rules) {
+  for (size_t at = 0; at < plan.rules.size(); ++at) {
+    const PlanRule& r = plan.rules[at];
     t.sources.clear();
     t.targets.clear();
     t.unless_activated.clear();
