@@ -30,6 +30,30 @@ TEST_F(NetworkTest, ImmediateStartRunsOneFirstCycle) {
   EXPECT_EQ(c.status().activations, 1u);
 }
 
+// expectInstance is a hint: before a table exists, for ids that come, that
+// exist or never come, from another thread while instances are added, it
+// changes nothing (TSan runs this too).
+TEST_F(NetworkTest, ExpectingAnInstanceChangesNothing) {
+  Fixture empty;
+  empty.net->expectInstance("nobody");
+  f.net->expectInstance("C0");
+  std::atomic<bool> done{false};
+  std::thread hinter([&] {
+    for (int k = 0; !done.load(); k = (k + 1) % 400) f.net->expectInstance("C" + std::to_string(k));
+  });
+  for (int k = 0; k < 300; ++k) {
+    f.net->expectInstance("C" + std::to_string(k + 1));
+    f.add("Counter", "C" + std::to_string(k));
+  }
+  done = true;
+  hinter.join();
+  f.net->expectInstance("C0");
+  EXPECT_EQ(f.net->instances().size(), 300u);
+  EXPECT_NE(f.net->instance("C299"), nullptr);
+  EXPECT_EQ(f.net->instance("C300"), nullptr);
+  EXPECT_THROW(f.add("Counter", "C7"), ConfigError);
+}
+
 // A change wakes exactly the daemons watching it, and only live ones.
 TEST_F(NetworkTest, TriggersWakeOnlyLiveDaemons) {
   auto& c = f.add("Counter", "C");

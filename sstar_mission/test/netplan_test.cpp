@@ -463,3 +463,46 @@ TEST(NetPlan, InstantiateNamesWhatIsMissing) {
 
 }  // namespace
 }  // namespace sstar::mission
+
+// A rule's index list behaves as the std::vector it replaced, in place and
+// past its four in-place elements.
+TEST(IndexList, BehavesAsAVectorInPlaceAndOnTheHeap) {
+  sstar::mission::IndexList a = {3, 1, 2};
+  EXPECT_EQ(a.size(), 3u);
+  EXPECT_EQ(a.front(), 3u);
+  EXPECT_EQ(a.back(), 2u);
+  std::vector<uint32_t> want = {3, 1, 2};
+  for (uint32_t k = 0; k < 20; ++k) {
+    a.push_back(10 + k);
+    want.push_back(10 + k);
+    ASSERT_EQ(std::vector<uint32_t>(a.begin(), a.end()), want) << "after " << k + 4;
+  }
+  // Copies and moves, from the heap and from in place.
+  sstar::mission::IndexList copy = a;
+  EXPECT_EQ(copy, a);
+  sstar::mission::IndexList moved = std::move(copy);
+  EXPECT_EQ(moved, a);
+  EXPECT_TRUE(copy.empty());  // NOLINT(bugprone-use-after-move): a moved list is empty
+  sstar::mission::IndexList small = {7};
+  sstar::mission::IndexList small_moved = std::move(small);
+  EXPECT_EQ(small_moved, (sstar::mission::IndexList{7}));
+  moved = small_moved;
+  EXPECT_EQ(moved, (sstar::mission::IndexList{7}));
+  moved = std::move(a);
+  EXPECT_EQ(std::vector<uint32_t>(moved.begin(), moved.end()), want);
+  // Sorting, finding, erasing and inserting, as the planner does.
+  std::sort(moved.begin(), moved.end());
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(std::vector<uint32_t>(moved.begin(), moved.end()), want);
+  moved.erase(std::remove(moved.begin(), moved.end(), 12u), moved.end());
+  want.erase(std::remove(want.begin(), want.end(), 12u), want.end());
+  EXPECT_EQ(std::vector<uint32_t>(moved.begin(), moved.end()), want);
+  const std::vector<uint32_t> more = {100, 101};
+  moved.insert(moved.begin() + 1, more.begin(), more.end());
+  want.insert(want.begin() + 1, more.begin(), more.end());
+  EXPECT_EQ(std::vector<uint32_t>(moved.begin(), moved.end()), want);
+  EXPECT_NE(moved, small_moved);
+  moved.clear();
+  EXPECT_TRUE(moved.empty());
+  EXPECT_EQ(moved, sstar::mission::IndexList{});
+}
