@@ -65,13 +65,14 @@ lint:
 bench:
 	@scripts/deps.sh bench
 	$(CATKIN_MAKE) $(CATKIN_ARGS) sstar_core_bench sstar_mission_bench sstar_sim_bench \
-	  sstar_sim_collision_bench sstar_sim_render_bench all \
+	  sstar_sim_collision_bench sstar_sim_render_bench sstar_vision_bench all \
 	  sstar_mission_reflex_bench sstar_mission_reflex_echo
 	devel/lib/sstar_core/sstar_core_bench
 	devel/lib/sstar_mission/sstar_mission_bench
 	devel/lib/sstar_sim/sstar_sim_bench
 	devel/lib/sstar_sim/sstar_sim_collision_bench
 	devel/lib/sstar_sim/sstar_sim_render_bench
+	devel/lib/sstar_vision/sstar_vision_bench
 	# The reflex through ROS (its own master, started by roslaunch).
 	. devel/setup.sh && roslaunch sstar_launch reflex_bench.launch 2>&1 | \
 	  sed -n '/^Reflex through/,/missed reflexes/p'
