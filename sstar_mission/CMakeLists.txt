@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.10)
 project(sstar_mission)
 
 # The libraries use sstar_core only; ROS is for the executive node.
-find_package(catkin REQUIRED COMPONENTS sstar_core roscpp std_msgs geometry_msgs nav_msgs
-  sensor_msgs rosgraph_msgs visualization_msgs tf2_ros actionlib sstar_msgs)
+find_package(catkin REQUIRED COMPONENTS sstar_core sstar_vision roscpp std_msgs geometry_msgs
+  nav_msgs sensor_msgs rosgraph_msgs visualization_msgs tf2_ros actionlib sstar_msgs)
 find_package(yaml-cpp REQUIRED)
 
 catkin_package(
@@ -37,11 +37,13 @@ target_compile_features(sstar_mission_compiler PUBLIC cxx_std_17)
 target_compile_options(sstar_mission_compiler PRIVATE -Wall -Wextra)
 add_dependencies(sstar_mission_compiler ${catkin_EXPORTED_TARGETS})
 
-# The robot as the network sees it (no ROS): its representations and the
-# standard behaviours (docs/executive.md).
-add_library(sstar_mission_robot src/robot/robot.cpp src/robot/behaviours.cpp)
+# The robot as the network sees it (no ROS): its representations, the
+# standard behaviours and target tracking with sstar_vision (docs/executive.md).
+add_library(sstar_mission_robot src/robot/robot.cpp src/robot/behaviours.cpp
+  src/robot/targets.cpp)
 target_include_directories(sstar_mission_robot PUBLIC include)
-target_link_libraries(sstar_mission_robot PUBLIC sstar_mission_compiler)
+target_link_libraries(sstar_mission_robot PUBLIC sstar_mission_compiler
+  PRIVATE ${sstar_vision_LIBRARIES})
 target_compile_options(sstar_mission_robot PRIVATE -Wall -Wextra)
 
 # The executive without ROS: compiler + network + missions, the trace
@@ -95,11 +97,13 @@ if(CATKIN_ENABLE_TESTING)
     test/netplan_test.cpp
     test/parser_test.cpp
     test/robot_test.cpp
+    test/targets_test.cpp
     test/trace_writer_test.cpp
     test/units_test.cpp
   )
   if(TARGET sstar_mission_test)
-    target_link_libraries(sstar_mission_test sstar_mission_compiler sstar_mission_executive GTest::gtest_main)
+    target_link_libraries(sstar_mission_test sstar_mission_compiler sstar_mission_executive
+      ${sstar_vision_LIBRARIES} GTest::gtest_main)
     add_dependencies(sstar_mission_test sstar_missionc)
     target_compile_definitions(sstar_mission_test PRIVATE
       SSTAR_MISSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

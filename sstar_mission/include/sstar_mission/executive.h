@@ -33,6 +33,7 @@
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
 #include "sstar_mission/robot.h"
+#include "sstar_mission/targets.h"
 #include "sstar_mission/trace_writer.h"
 
 namespace sstar::mission {
@@ -106,8 +107,12 @@ struct ExecutiveOptions {
   /// Called when a mission's state changes (compiling, running, ...).
   std::function<void(const MissionReport&)> on_mission;
   /// The behaviours; default BehaviourRegistry::global() (with the robot's
-  /// standard behaviours registered in it).
+  /// standard and target behaviours registered in it).
   const BehaviourRegistry* registry = nullptr;
+  /// The target list (targets.h), all pending; its symbols (RED_TARGET, ...)
+  /// are in the catalog. Empty: no targets (the vision behaviour then
+  /// never runs). Throws std::invalid_argument for an invalid list.
+  std::vector<robot::TargetSpec> targets;
 };
 
 class Executive {
@@ -120,6 +125,7 @@ class Executive {
 
   Network& network() { return *net_; }
   const robot::RobotRepresentations& robot() const { return robot_; }
+  const robot::TargetRepresentations& targets() const { return targets_; }
   const Catalog& catalog() const { return catalog_; }
   /// The supporting and default behaviour instances (they outlive missions).
   const std::vector<BehaviourInstance*>& supporting() const { return supporting_; }
@@ -162,6 +168,7 @@ class Executive {
   const BehaviourRegistry* registry_;
   TraceBuffer buffer_;
   std::unique_ptr<Network> net_;
+  robot::TargetRepresentations targets_;
   robot::RobotRepresentations robot_;
   Catalog catalog_;
   std::unique_ptr<TraceWriter> writer_;

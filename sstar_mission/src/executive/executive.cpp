@@ -77,7 +77,11 @@ std::vector<DiagnosticLine> flatten(const SourceFile& source, const Diagnostics&
 Executive::Executive(ExecutiveOptions options)
     : options_(std::move(options)),
       registry_(options_.registry != nullptr ? options_.registry : &BehaviourRegistry::global()) {
-  if (options_.registry == nullptr) robot::registerRobotBehaviours(BehaviourRegistry::global());
+  robot::validateTargets(options_.targets);
+  if (options_.registry == nullptr) {
+    robot::registerRobotBehaviours(BehaviourRegistry::global());
+    robot::registerTargetBehaviours(BehaviourRegistry::global());
+  }
   NetworkOptions no;
   no.clock = options_.clock;
   no.workers = options_.workers;
@@ -85,8 +89,10 @@ Executive::Executive(ExecutiveOptions options)
   no.registry = registry_;
   net_ = std::make_unique<Network>(no);
   robot_ = robot::addRobotRepresentations(*net_);
+  targets_ = robot::addTargetRepresentations(*net_, options_.targets);
   catalog_ = Catalog::fromRegistry(*registry_);
   robot::addRobotToCatalog(catalog_);
+  robot::addTargetsToCatalog(catalog_, options_.targets);
   if (options_.trace != nullptr) writer_ = std::make_unique<TraceWriter>(*options_.trace);
 
   // The default behaviour's type is never a supporting behaviour, even when

@@ -237,6 +237,7 @@ class ExecutiveNode {
     pnh_.param("workers", workers, 0);
     o.workers = static_cast<unsigned>(std::max(0, workers));
     pnh_.param<std::string>("default_behaviour", o.default_behaviour, "");
+    o.targets = readTargets();
     o.trace = trace_file_.is_open() ? &trace_file_ : nullptr;
     o.on_transition = [this](const sstar::TraceRecord& r, uint64_t) {
       if (live_) onTransition(r);
@@ -365,6 +366,40 @@ class ExecutiveNode {
   static double number(XmlRpc::XmlRpcValue& v) {
     if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
     return static_cast<double>(v);
+  }
+
+  /// ~targets: [{name, colour: [r, g, b], diameter}], in visiting order
+  /// (docs/executive.md, "Targets"); none when the parameter is not set.
+  std::vector<robot::TargetSpec> readTargets() {
+    std::vector<robot::TargetSpec> out;
+    XmlRpc::XmlRpcValue cfg;
+    if (!pnh_.getParam("targets", cfg)) return out;
+    try {
+      if (cfg.getType() != XmlRpc::XmlRpcValue::TypeArray) {
+        throw std::runtime_error("~targets: a list of {name, colour: [r, g, b], diameter} expected");
+      }
+      for (int i = 0; i < cfg.size(); ++i) {
+        XmlRpc::XmlRpcValue& t = cfg[i];
+        robot::TargetSpec spec;
+        spec.name = static_cast<std::string>(t["name"]);
+        XmlRpc::XmlRpcValue& c = t["colour"];
+        if (c.getType() != XmlRpc::XmlRpcValue::TypeArray || c.size() != 3) {
+          throw std::runtime_error("~targets[" + std::to_string(i) +
+                                   "]: colour must be [r, g, b] in [0, 1]");
+        }
+        spec.r = number(c[0]);
+        spec.g = number(c[1]);
+        spec.b = number(c[2]);
+        if (t.hasMember("diameter")) spec.diameter = number(t["diameter"]);
+        out.push_back(spec);
+      }
+      robot::validateTargets(out);
+    } catch (const XmlRpc::XmlRpcException& e) {
+      throw std::runtime_error("~targets: " + e.getMessage() + " (docs/executive.md has the format)");
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("~targets: ") + e.what());
+    }
+    return out;
   }
 
   void bindRobot() {

@@ -28,6 +28,7 @@
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
 #include "sstar_mission/robot.h"
+#include "sstar_mission/targets.h"
 #include "sstar_mission/source.h"
 
 namespace {
@@ -309,8 +310,10 @@ int run(const Options& o) {
     // The executive's catalog (Executive's constructor does the same).
     sstar::BehaviourRegistry registry;
     sstar::robot::registerRobotBehaviours(registry);
+    sstar::robot::registerTargetBehaviours(registry);
     catalog = Catalog::fromRegistry(registry);
     sstar::robot::addRobotToCatalog(catalog);
+    sstar::robot::addTargetsToCatalog(catalog, sstar::robot::targetFieldTargets());
     catalog.default_behaviour = "Wander";
   }
   bool catalog_ok = true;

@@ -1,0 +1,799 @@
+// Target tracking (thesis 4.5, 5.5): the representations and behaviours of
+// targets.h. docs/executive.md ("Targets") describes what each behaviour
+// does and the numbers it uses.
+#include "sstar_mission/targets.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "sstar_mission/robot.h"
+#include "sstar_vision/pipeline.h"
+
+namespace sstar {
+
+using namespace robot;
+
+FieldTable<TargetList> RepresentationTraits<TargetList>::fields() {
+  return FieldTable<TargetList>()
+      .add("count", [](const TargetList& l) { return Value(static_cast<int64_t>(l.targets.size())); })
+      .add("analysed", [](const TargetList& l) { return Value(static_cast<int64_t>(l.analysed())); })
+      .add("head", [](const TargetList& l) {
+        const Target* h = l.head();
+        return Value(h ? h->spec.name : std::string());
+      });
+}
+
+FieldTable<CurrentTarget> RepresentationTraits<CurrentTarget>::fields() {
+  return FieldTable<CurrentTarget>()
+      .add("name", [](const CurrentTarget& c) { return Value(c.name); })
+      .add("acquired", &CurrentTarget::acquired)
+      .add("analysed", &CurrentTarget::analysed);
+}
+
+FieldTable<TargetSightings> RepresentationTraits<TargetSightings>::fields() {
+  return FieldTable<TargetSightings>()
+      .add("frame", &TargetSightings::frame)
+      .add("stamp", &TargetSightings::stamp)
+      .add("mast_yaw", &TargetSightings::mast_yaw)
+      .add("seen", [](const TargetSightings& s) {
+        std::string out;
+        for (const auto& t : s.targets) {
+          if (t.seen) out += (out.empty() ? "" : ",") + t.name;
+        }
+        return Value(out);
+      });
+}
+
+namespace robot {
+
+const Target* TargetList::head() const {
+  for (const auto& t : targets) {
+    if (t.state != Target::kAnalysed) return &t;
+  }
+  return nullptr;
+}
+const Target* TargetList::find(const std::string& name) const {
+  for (const auto& t : targets) {
+    if (t.spec.name == name) return &t;
+  }
+  return nullptr;
+}
+Target* TargetList::find(const std::string& name) {
+  return const_cast<Target*>(static_cast<const TargetList*>(this)->find(name));
+}
+size_t TargetList::analysed() const {
+  return static_cast<size_t>(std::count_if(targets.begin(), targets.end(), [](const Target& t) {
+    return t.state == Target::kAnalysed;
+  }));
+}
+const Sighting* TargetSightings::find(const std::string& name) const {
+  for (const auto& t : targets) {
+    if (t.name == name) return &t;
+  }
+  return nullptr;
+}
+
+TargetListRepresentation::TargetListRepresentation(std::string name, TargetList initial)
+    : TypedRepresentation<TargetList>(std::move(name), std::move(initial)) {}
+
+std::vector<std::string> TargetListRepresentation::fieldNames() const {
+  std::vector<std::string> names = TypedRepresentation<TargetList>::fieldNames();
+  for (const auto& t : get().targets) names.push_back(t.spec.name);
+  return names;
+}
+
+std::optional<Value> TargetListRepresentation::fieldLocked(std::string_view name) const {
+  if (auto v = TypedRepresentation<TargetList>::fieldLocked(name)) return v;
+  for (const auto& t : value_.targets) {
+    if (t.spec.name == name) return Value(t.spec.name);
+  }
+  return std::nullopt;
+}
+
+void TargetListRepresentation::fieldsLocked(std::vector<std::pair<std::string, Value>>& out) const {
+  TypedRepresentation<TargetList>::fieldsLocked(out);
+  for (const auto& t : value_.targets) out.emplace_back(t.spec.name, Value(t.spec.name));
+}
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+bool validSymbolName(const std::string& s) {
+  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+std::string symbolOf(const std::string& name) {
+  std::string s = name;
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s + "_TARGET";
+}
+
+SlotSpec slot(const char* name, const char* type, const char* rep, bool trigger,
+              const char* what = "") {
+  return SlotSpec{name, type, rep, trigger, what};
+}
+ParamSpec numberParam(const char* name, const char* unit, double default_in_unit,
+                      const char* what) {
+  ParamSpec p;
+  p.name = name;
+  p.slot = name;
+  p.kinds = kNumberArg;
+  p.unit = unit;
+  p.default_number = default_in_unit;
+  p.description = what;
+  return p;
+}
+/// The `target` parameter: a symbol naming a target (RED_TARGET), or by
+/// default the current target.
+ParamSpec targetParam() {
+  ParamSpec p;
+  p.name = "target";
+  p.slot = "target";
+  p.kinds = kSymbolArg | kRepresentationArg;
+  p.description = "The target (a symbol such as RED_TARGET); default: the current target";
+  return p;
+}
+SlotSpec targetSlot() {
+  // Any type: the current target, or a field of the target list.
+  return SlotSpec{"target", "", kCurrentTarget, false, "Which target"};
+}
+
+/// The name of the target a `target` slot names: the bound list field's
+/// value, or the current target's name.
+std::string targetName(const CycleContext& ctx, size_t target_slot) {
+  if (!ctx.inputField(target_slot).empty()) {
+    const Value v = ctx.value(target_slot);
+    return v.asString() != nullptr ? *v.asString() : v.toString();
+  }
+  return ctx.get<CurrentTarget>(target_slot).name;
+}
+
+/// Makes `name` the current target (acquired as given, not analysed) if it
+/// is not already.
+void makeCurrent(const CycleContext& ctx, size_t current_out, const std::string& name,
+                 bool acquired) {
+  auto c = ctx.write<CurrentTarget>(current_out);
+  if (c->name != name) {
+    c->name = name;
+    c->analysed = false;
+  }
+  c->acquired = acquired;
+}
+
+/// A mast command that only turns: the other joints as measured.
+MastTarget turnedTo(const MastState& m, double yaw) {
+  MastTarget t;
+  t.height = m.height;
+  t.roll = m.roll;
+  t.pitch = m.pitch;
+  t.yaw = std::clamp(yaw, -M_PI / 2, M_PI / 2);
+  return t;
+}
+
+// --- the list ---------------------------------------------------------------------
+
+/// 4.5: reads the first target of the list not yet analysed into the current
+/// target; fails when none is left.
+class SelectCurrentTarget final : public PureBehaviour {
+ public:
+  enum In { kListIn };
+  enum Out { kCurrentOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "SelectCurrentTarget";
+    m.description = "Make the first target of the list not yet analysed the current one";
+    m.inputs = {slot("list", "TargetList", kTargetList, false, "The targets")};
+    m.outputs = {slot("current", "CurrentTarget", kCurrentTarget, false)};
+    m.duration_estimate = seconds(0);
+    return m;
+  }
+  explicit SelectCurrentTarget(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    const TargetList list = ctx.get<TargetList>(kListIn);
+    const Target* head = list.head();
+    if (head == nullptr) {
+      ctx.raise(ExceptionKind::RuntimeError, "no target left to select: all " +
+                                                 std::to_string(list.targets.size()) +
+                                                 " are analysed");
+      return CycleResult::Failed;
+    }
+    ctx.set(kCurrentOut, CurrentTarget{head->spec.name, false, false});
+    return CycleResult::Succeeded;
+  }
+};
+
+/// 4.5: refreshes the list once the current target is done: an analysed one
+/// is ticked off (if GoToTarget has not already), one that is not goes to
+/// the end of the list, to be tried again later.
+class UpdateTargetList final : public PureBehaviour {
+ public:
+  enum In { kCurrentIn };
+  enum Out { kListOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "UpdateTargetList";
+    m.description = "Tick the current target off the list, or move it to the end if not analysed";
+    m.inputs = {slot("current", "CurrentTarget", kCurrentTarget, false)};
+    m.outputs = {slot("list", "TargetList", kTargetList, false)};
+    m.duration_estimate = seconds(0);
+    return m;
+  }
+  explicit UpdateTargetList(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    const CurrentTarget current = ctx.get<CurrentTarget>(kCurrentIn);
+    auto list = ctx.write<TargetList>(kListOut);  // written either way: the list is refreshed
+    auto it = std::find_if(list->targets.begin(), list->targets.end(),
+                           [&](const Target& t) { return t.spec.name == current.name; });
+    if (it == list->targets.end()) return CycleResult::Succeeded;
+    if (current.analysed) {
+      it->state = Target::kAnalysed;
+    } else if (it->state != Target::kAnalysed) {
+      Target again = *it;
+      again.state = Target::kPending;
+      list->targets.erase(it);
+      list->targets.push_back(again);
+    }
+    return CycleResult::Succeeded;
+  }
+};
+
+// --- vision --------------------------------------------------------------------------
+
+/// The supporting behaviour that looks: on every stereo frame, while some
+/// target of the list is not analysed, runs the vision pipeline for every
+/// target and writes what it saw (bearings from the rover's heading, stereo
+/// ranges, positions in the odometry frame).
+class LookForTargets final : public PureBehaviour {
+ public:
+  enum In { kStereoIn, kMastIn, kPoseIn, kListIn };
+  enum Out { kSightingsOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "LookForTargets";
+    m.description = "Find the list's targets in each stereo frame: bearing, range, position";
+    m.inputs = {slot("stereo", "StereoCameraImage", kStereoCameraImage, true, "The camera"),
+                slot("mast", "MastState", kMastState, false, "Where the camera looks"),
+                slot("pose", "Pose", kPose, false, "Odometry"),
+                slot("list", "TargetList", kTargetList, false, "What to look for")};
+    m.outputs = {slot("sightings", "TargetSightings", kTargetSightings, false)};
+    m.termination = Termination::Continuous;
+    m.start_mode = StartMode::OnTrigger;
+    m.reactive = true;
+    return m;
+  }
+  explicit LookForTargets(const InstanceConfig&) {}
+  bool relevant(const CycleContext& ctx) override {
+    const TargetList list = ctx.get<TargetList>(kListIn);
+    return list.head() != nullptr;  // nothing to look for: no vision
+  }
+  CycleResult cycle(CycleContext& ctx) override {
+    const StereoFrame f = ctx.get<StereoFrame>(kStereoIn);
+    if (!f.left || !f.right || f.frame == last_frame_) return CycleResult::Continue;
+    last_frame_ = f.frame;
+    const TargetList list = ctx.get<TargetList>(kListIn);
+    if (list.head() == nullptr) return CycleResult::Continue;
+    try {
+      see(ctx, f, list);
+    } catch (const std::invalid_argument& e) {
+      // A frame the pipeline cannot take (size, encoding): said once per
+      // kind of problem, not every frame.
+      if (e.what() != last_error_) {
+        last_error_ = e.what();
+        ctx.raise(ExceptionKind::RuntimeError, std::string("stereo frame ") +
+                                                   std::to_string(f.frame) + ": " + e.what());
+      }
+    }
+    return CycleResult::Continue;
+  }
+
+ private:
+  static cv::Mat view(const Image& im, cv::Mat& converted) {
+    const bool rgb = im.encoding == "rgb8", bgr = im.encoding == "bgr8";
+    if (!rgb && !bgr) {
+      throw std::invalid_argument("image encoding '" + im.encoding + "' (rgb8 or bgr8 wanted)");
+    }
+    if (im.width == 0 || im.height == 0 || im.step < im.width * 3 ||
+        im.data.size() < static_cast<size_t>(im.step) * im.height) {
+      throw std::invalid_argument("image of " + std::to_string(im.width) + " x " +
+                                  std::to_string(im.height) + " has too few bytes");
+    }
+    cv::Mat m(static_cast<int>(im.height), static_cast<int>(im.width), CV_8UC3,
+              const_cast<uint8_t*>(im.data.data()), im.step);
+    if (rgb) return m;
+    cv::cvtColor(m, converted, cv::COLOR_BGR2RGB);
+    return converted;
+  }
+
+  void see(CycleContext& ctx, const StereoFrame& f, const TargetList& list) {
+    vision::StereoRig rig;
+    rig.camera.width = static_cast<int>(f.width);
+    rig.camera.height = static_cast<int>(f.height);
+    rig.camera.fx = f.fx;
+    rig.camera.fy = f.fy;
+    rig.camera.cx = f.cx;
+    rig.camera.cy = f.cy;
+    rig.baseline = f.baseline;
+    if (!pipeline_ || pipeline_->rig().camera.width != rig.camera.width ||
+        pipeline_->rig().camera.height != rig.camera.height || pipeline_->rig().camera.fx != f.fx ||
+        pipeline_->rig().baseline != f.baseline) {
+      pipeline_ = std::make_unique<vision::StereoPipeline>(rig);
+    }
+    if (descriptors_.size() != list.targets.size() || names_changed(list)) {
+      descriptors_.clear();
+      for (const auto& t : list.targets) {
+        vision::TargetDescriptor d;
+        d.name = t.spec.name;
+        d.colour = vision::ColourRange::around(t.spec.r, t.spec.g, t.spec.b);
+        d.size = vision::PhysicalSize{vision::Shape::kSphere, t.spec.diameter, t.spec.diameter};
+        descriptors_.push_back(d);
+      }
+    }
+    cv::Mat lc, rc;
+    const cv::Mat left = view(*f.left, lc), right = view(*f.right, rc);
+    const vision::FrameResult& r = pipeline_->process(left, right, descriptors_, {});
+    const MastState mast = ctx.get<MastState>(kMastIn);
+    const Pose2D pose = ctx.get<Pose2D>(kPoseIn);
+    TargetSightings out;
+    out.frame = f.frame;
+    out.stamp = f.stamp;
+    out.mast_yaw = mast.yaw;
+    for (size_t k = 0; k < r.targets.size(); ++k) {
+      const vision::Observation& o = r.targets[k];
+      Sighting s;
+      s.name = descriptors_[k].name;
+      s.seen = o.detection.seen;
+      if (s.seen) {
+        s.camera_bearing = o.detection.bearing;
+        s.bearing = std::remainder(mast.yaw + o.detection.bearing, 2 * M_PI);
+        s.ranged = o.range.valid;
+        if (s.ranged) {
+          s.range = o.range.range;
+          s.x = pose.x + s.range * std::cos(pose.theta + s.bearing);
+          s.y = pose.y + s.range * std::sin(pose.theta + s.bearing);
+        }
+      }
+      out.targets.push_back(std::move(s));
+    }
+    ctx.set(kSightingsOut, std::move(out));
+  }
+  bool names_changed(const TargetList& list) const {
+    for (size_t k = 0; k < list.targets.size(); ++k) {
+      if (descriptors_[k].name != list.targets[k].spec.name) return true;
+    }
+    return false;
+  }
+
+  int64_t last_frame_ = 0;
+  std::string last_error_;
+  std::unique_ptr<vision::StereoPipeline> pipeline_;
+  std::vector<vision::TargetDescriptor> descriptors_;
+};
+
+/// The sighting of `name` from a frame newer than `after`, or null.
+const Sighting* freshSighting(const TargetSightings& s, const std::string& name, int64_t after) {
+  if (s.frame <= after) return nullptr;
+  return s.find(name);
+}
+
+// --- scan, track, approach -----------------------------------------------------------
+
+/// 4.5: turns the mast, up to 90 degrees either side, looking for the
+/// target; once it is seen, centres it and marks it acquired. Fails if a
+/// whole sweep does not find it. Named by a symbol, the target becomes the
+/// current one.
+class ScanForTarget final : public PureBehaviour {
+ public:
+  enum In { kTargetIn, kSightingsIn, kMastIn };
+  enum Out { kMastOut, kCurrentOut };
+  static constexpr double kCentred = 2.5 * kDeg;
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "ScanForTarget";
+    m.description = "Turn the mast until the target is seen and centred; mark it acquired";
+    m.inputs = {targetSlot(),
+                slot("sightings", "TargetSightings", kTargetSightings, true, "What the camera sees"),
+                slot("mast", "MastState", kMastState, false)};
+    m.outputs = {slot("mast", "CameraMast", kCameraMast, false),
+                 slot("current", "CurrentTarget", kCurrentTarget, false)};
+    m.params = {targetParam()};
+    m.period = seconds(0.2);
+    m.duration_estimate = seconds(8);
+    return m;
+  }
+  explicit ScanForTarget(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    const MastState mast = ctx.get<MastState>(kMastIn);
+    if (ctx.firstCycle()) {
+      name_ = targetName(ctx, kTargetIn);
+      if (name_.empty()) {
+        ctx.raise(ExceptionKind::RuntimeError, "no current target to scan for");
+        return CycleResult::Failed;
+      }
+      makeCurrent(ctx, kCurrentOut, name_, false);
+      // Where it is looking first, then across the half circle ahead.
+      sweep_ = {mast.yaw, 0.0, 45 * kDeg, 90 * kDeg, -45 * kDeg, -90 * kDeg};
+      next_ = 0;
+      commanded_frame_ = ctx.get<TargetSightings>(kSightingsIn).frame;
+      frames_here_ = 0;
+      return CycleResult::Continue;
+    }
+    const TargetSightings seen = ctx.get<TargetSightings>(kSightingsIn);
+    const Sighting* s = freshSighting(seen, name_, commanded_frame_);
+    if (s == nullptr) return CycleResult::Continue;  // no new frame since the last command
+    if (mast.busy) return CycleResult::Continue;      // the picture was taken while turning
+    if (s->seen) {
+      if (std::abs(s->camera_bearing) <= kCentred) {
+        makeCurrent(ctx, kCurrentOut, name_, true);
+        return CycleResult::Succeeded;
+      }
+      // Centre it (the frame's mast yaw plus where it is in the image).
+      ctx.set(kMastOut, turnedTo(mast, seen.mast_yaw + s->camera_bearing));
+      commanded_frame_ = seen.frame;
+      return CycleResult::Continue;
+    }
+    // Two still frames without it here: on to the next direction.
+    if (++frames_here_ < 2) return CycleResult::Continue;
+    frames_here_ = 0;
+    if (next_ >= sweep_.size()) {
+      ctx.raise(ExceptionKind::RuntimeError,
+                "target '" + name_ + "' not found turning the mast 90 degrees either side");
+      return CycleResult::Failed;
+    }
+    ctx.set(kMastOut, turnedTo(mast, sweep_[next_++]));
+    commanded_frame_ = seen.frame;
+    return CycleResult::Continue;
+  }
+
+ private:
+  std::string name_;
+  std::vector<double> sweep_;
+  size_t next_ = 0;
+  int64_t commanded_frame_ = 0;
+  int frames_here_ = 0;
+};
+
+/// Whether `name` is analysed, by the list or the current target.
+bool analysedTarget(const TargetList& list, const CurrentTarget& current, const std::string& name) {
+  const Target* t = list.find(name);
+  return (t != nullptr && t->state == Target::kAnalysed) ||
+         (current.name == name && current.analysed);
+}
+
+/// 4.5: keeps the target centred with the mast while the rover moves; once
+/// lost for a second, swings the mast around where it was last seen. Ends
+/// when the target is analysed.
+class TrackTarget final : public PureBehaviour {
+ public:
+  enum In { kTargetIn, kSightingsIn, kMastIn, kListIn, kCurrentIn };
+  enum Out { kMastOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "TrackTarget";
+    m.description = "Keep the target centred with the mast until it is analysed";
+    m.inputs = {targetSlot(),
+                slot("sightings", "TargetSightings", kTargetSightings, true, "What the camera sees"),
+                slot("mast", "MastState", kMastState, false),
+                slot("list", "TargetList", kTargetList, true),
+                slot("current", "CurrentTarget", kCurrentTarget, true)};
+    m.outputs = {slot("mast", "CameraMast", kCameraMast, false)};
+    m.params = {targetParam()};
+    m.period = seconds(0.2);
+    m.duration_estimate = seconds(60);
+    return m;
+  }
+  explicit TrackTarget(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    if (ctx.firstCycle()) {
+      name_ = targetName(ctx, kTargetIn);
+      last_seen_ = ctx.now();
+      last_frame_ = 0;
+    }
+    if (analysedTarget(ctx.get<TargetList>(kListIn), ctx.get<CurrentTarget>(kCurrentIn), name_))
+      return CycleResult::Succeeded;
+    const TargetSightings seen = ctx.get<TargetSightings>(kSightingsIn);
+    const Sighting* s = freshSighting(seen, name_, last_frame_);
+    if (s == nullptr) return CycleResult::Continue;
+    last_frame_ = seen.frame;
+    const MastState mast = ctx.get<MastState>(kMastIn);
+    if (s->seen) {
+      last_seen_ = ctx.now();
+      last_yaw_ = seen.mast_yaw + s->camera_bearing;
+      swing_ = 0;
+      if (std::abs(s->camera_bearing) > 1.5 * kDeg && !mast.busy) {
+        ctx.set(kMastOut, turnedTo(mast, seen.mast_yaw + 0.8 * s->camera_bearing));
+      }
+      return CycleResult::Continue;
+    }
+    if (toSeconds(ctx.now() - last_seen_) > 1.0 && !mast.busy) {
+      // Lost: look a little to either side of where it was, wider each time.
+      static constexpr double kSwing[] = {15, -15, 30, -30, 45, -45};
+      ctx.set(kMastOut, turnedTo(mast, last_yaw_ + kSwing[swing_ % 6] * kDeg));
+      ++swing_;
+    }
+    return CycleResult::Continue;
+  }
+
+ private:
+  std::string name_;
+  Time last_seen_{0};
+  int64_t last_frame_ = 0;
+  double last_yaw_ = 0;
+  unsigned swing_ = 0;
+};
+
+/// 4.5: drives towards the target, steering by its bearing and slowing by
+/// its stereo range; within `distance` of it, marks it analysed (in the list
+/// with its position, and in the current target) and ends. Stands while the
+/// target is out of sight. Contributes to the locomotor (5.5.5: it sums with
+/// MaintainSafeDistance's offsets); Collide inhibits it.
+class GoToTarget final : public PureBehaviour {
+ public:
+  enum In { kTargetIn, kDistance, kSpeed, kSightingsIn };
+  enum Out { kLocomotorOut, kListOut, kCurrentOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "GoToTarget";
+    m.description = "Drive to the target by its bearing and stereo range; mark it analysed there";
+    m.inputs = {targetSlot(), SlotSpec{"distance", "number", "", false, ""},
+                SlotSpec{"speed", "number", "", false, ""},
+                slot("sightings", "TargetSightings", kTargetSightings, true, "What the camera sees")};
+    m.outputs = {slot("locomotor", "Locomotor", kLocomotor, false),
+                 slot("list", "TargetList", kTargetList, false),
+                 slot("current", "CurrentTarget", kCurrentTarget, false)};
+    m.params = {targetParam(),
+                numberParam("distance", "m", 1.0, "How close to get (from the camera)"),
+                numberParam("speed", "m/s", 0.3, "The cruise speed")};
+    m.incompatible = {"Wander"};
+    m.period = seconds(0.1);
+    m.duration_estimate = seconds(60);
+    return m;
+  }
+  explicit GoToTarget(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    if (ctx.firstCycle()) {
+      name_ = targetName(ctx, kTargetIn);
+      last_frame_ = 0;
+      if (name_.empty()) {
+        ctx.raise(ExceptionKind::RuntimeError, "no current target to go to");
+        return CycleResult::Failed;
+      }
+    }
+    const TargetSightings seen = ctx.get<TargetSightings>(kSightingsIn);
+    const Sighting* s = freshSighting(seen, name_, last_frame_);
+    if (s == nullptr) return CycleResult::Continue;  // keeps its last contribution
+    last_frame_ = seen.frame;
+    if (!s->seen || !s->ranged) {
+      ctx.contribute(kLocomotorOut, Velocity{0, 0});
+      return CycleResult::Continue;
+    }
+    const double goal = ctx.number(kDistance);
+    if (s->range <= goal) {
+      {
+        auto list = ctx.write<TargetList>(kListOut);
+        if (Target* t = list->find(name_)) {
+          t->state = Target::kAnalysed;
+          t->x = s->x;
+          t->y = s->y;
+        }
+      }
+      makeCurrent(ctx, kCurrentOut, name_, true);
+      ctx.write<CurrentTarget>(kCurrentOut)->analysed = true;
+      return CycleResult::Succeeded;  // the runtime retracts the drive
+    }
+    const double err = s->bearing;
+    const double turn = std::clamp(1.2 * err, -0.6, 0.6);
+    // Turn first when it is well off to the side; slow down over the last
+    // half metre.
+    const double ahead = std::max(0.0, std::cos(err));
+    const double slow = std::clamp((s->range - goal) / 0.5, 0.15, 1.0);
+    const double speed = std::abs(err) > 35 * kDeg ? 0.0 : ctx.number(kSpeed) * ahead * slow;
+    ctx.contribute(kLocomotorOut, Velocity{speed, turn});
+    return CycleResult::Continue;
+  }
+
+ private:
+  std::string name_;
+  int64_t last_frame_ = 0;
+};
+
+// --- safe distance (5.5.5) -------------------------------------------------------------
+
+/// The repulsion of obstacles closer than `distance` plus a margin: for each
+/// sonar reading, a turn away and a slowing down, stronger the closer it
+/// is. The same field drives both schemes below.
+Velocity repulsion(const Proximity& p, double distance, double margin) {
+  Velocity v{0, 0};
+  for (const auto& r : p.readings) {
+    if (!(r.range < distance + margin) || std::abs(r.bearing) > 100 * kDeg) continue;
+    const double push = std::clamp((distance + margin - r.range) / margin, 0.0, 1.5);
+    const double front = std::max(0.0, std::cos(r.bearing));
+    v.speed -= 0.25 * push * front;
+    // Away from its side (dead ahead: to the left).
+    v.turn_rate += (r.bearing > 0 ? -1.0 : 1.0) * 0.7 * push;
+  }
+  v.turn_rate = std::clamp(v.turn_rate, -1.0, 1.0);
+  v.speed = std::max(v.speed, -0.3);
+  return v;
+}
+
+/// 5.5.5, the summation scheme: an ensure behaviour that, for as long as its
+/// while block runs, adds offsets to the locomotor away from obstacles
+/// nearer than `distance` (plus 0.5 m of influence). No inhibition: the
+/// goal's drive and the offsets sum. The thesis writes the distance as a
+/// bare 10.0: in centimetres, like MIN_PROXIMITY.
+class MaintainSafeDistance final : public PureBehaviour {
+ public:
+  enum In { kDistance, kProximityIn };
+  enum Out { kLocomotorOut };
+  static constexpr double kMargin = 0.5;  // m of influence beyond the distance
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "MaintainSafeDistance";
+    m.description = "Add offsets to the locomotor away from obstacles nearer than the distance";
+    m.inputs = {SlotSpec{"distance", "number", "", false, ""},
+                slot("proximity", "Proximity", kProximitySensor, true, "The sonar ring")};
+    m.outputs = {slot("locomotor", "Locomotor", kLocomotor, false)};
+    m.params = {numberParam("distance", "cm", 10.0, "The least distance to keep")};
+    m.termination = Termination::Continuous;
+    m.period = seconds(0.1);
+    return m;
+  }
+  explicit MaintainSafeDistance(const InstanceConfig&) {}
+  CycleResult cycle(CycleContext& ctx) override {
+    ctx.contribute(kLocomotorOut,
+                   repulsion(ctx.get<Proximity>(kProximityIn), ctx.number(kDistance), kMargin));
+    return CycleResult::Continue;
+  }
+};
+
+/// 5.5.5, the inhibition scheme: triggered when an obstacle comes nearer
+/// than `distance`, inhibits GoToTarget (and the other drives) and steers
+/// away until nothing is nearer than the distance plus 0.3 m.
+class AvoidObstacles final : public PureBehaviour {
+ public:
+  enum In { kDistance, kProximityIn };
+  enum Out { kLocomotorOut };
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "AvoidObstacles";
+    m.description = "When an obstacle is nearer than the distance, take over the wheels and steer away";
+    m.inputs = {SlotSpec{"distance", "number", "", false, ""},
+                slot("proximity", "Proximity", kProximitySensor, true, "The sonar ring")};
+    m.outputs = {slot("locomotor", "Locomotor", kLocomotor, false)};
+    m.params = {numberParam("distance", "cm", 10.0, "The least distance to keep")};
+    m.incompatible = {"GoToTarget", "Wander", "MoveForward", "GotoLandmark"};
+    m.start_mode = StartMode::OnTrigger;
+    m.reactive = true;
+    m.period = seconds(0.1);
+    m.duration_estimate = seconds(3);
+    return m;
+  }
+  explicit AvoidObstacles(const InstanceConfig&) {}
+  bool relevant(const CycleContext& ctx) override {
+    // A sonar change starts it only with an obstacle too near; its timer
+    // cycles (running) always run, to see that it is clear.
+    return !ctx.triggered(kProximityIn) ||
+           ctx.get<Proximity>(kProximityIn).min_range < ctx.number(kDistance);
+  }
+  CycleResult cycle(CycleContext& ctx) override {
+    const Proximity p = ctx.get<Proximity>(kProximityIn);
+    const double d = ctx.number(kDistance);
+    if (p.min_range > d + 0.3) return CycleResult::Succeeded;
+    Velocity v = repulsion(p, d, 0.3);
+    if (std::abs(v.turn_rate) < 0.3) v.turn_rate = v.turn_rate < 0 ? -0.3 : 0.3;
+    ctx.contribute(kLocomotorOut, v);
+    return CycleResult::Continue;
+  }
+};
+
+}  // namespace
+
+std::vector<TargetSpec> targetFieldTargets() {
+  // sstar_sim's palette (world.cpp): red, green, blue.
+  return {{"red", 0.9, 0.1, 0.1, 0.5}, {"green", 0.1, 0.75, 0.1, 0.5}, {"blue", 0.1, 0.2, 0.9, 0.5}};
+}
+
+void validateTargets(const std::vector<TargetSpec>& targets) {
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const TargetSpec& t = targets[k];
+    const std::string which = "target " + std::to_string(k + 1) + " ('" + t.name + "')";
+    if (!validSymbolName(t.name)) {
+      throw std::invalid_argument(which + ": the name must be letters, digits and '_', "
+                                          "not starting with a digit");
+    }
+    for (size_t j = 0; j < k; ++j) {
+      if (targets[j].name == t.name) throw std::invalid_argument(which + ": the name is taken");
+    }
+    for (double c : {t.r, t.g, t.b}) {
+      if (!(c >= 0 && c <= 1)) throw std::invalid_argument(which + ": colour components are in [0, 1]");
+    }
+    if (!(t.diameter > 0 && t.diameter <= 10)) {
+      throw std::invalid_argument(which + ": the diameter must be in (0, 10] m");
+    }
+  }
+}
+
+TargetRepresentations addTargetRepresentations(Network& net,
+                                               const std::vector<TargetSpec>& targets) {
+  validateTargets(targets);
+  TargetList list;
+  for (const auto& t : targets) list.targets.push_back(Target{t});
+  TargetRepresentations r;
+  r.list = std::make_shared<TargetListRepresentation>(kTargetList, std::move(list));
+  net.addRepresentation(r.list);
+  r.current = net.add<CurrentTarget>(kCurrentTarget);
+  r.sightings = net.add<TargetSightings>(kTargetSightings);
+  return r;
+}
+
+void addTargetsToCatalog(mission::Catalog& catalog, const std::vector<TargetSpec>& targets) {
+  validateTargets(targets);
+  using mission::FieldInfo;
+  using mission::RepresentationInfo;
+  using mission::RepresentationRole;
+  RepresentationInfo list;
+  list.name = kTargetList;
+  list.type = "TargetList";
+  list.role = RepresentationRole::Internal;
+  list.description = "The mission's targets in visiting order";
+  list.fields = {{"count", "int", "", "Targets in the list"},
+                 {"analysed", "int", "", "Targets analysed so far"},
+                 {"head", "string", "", "The first target not analysed"}};
+  for (const auto& t : targets) list.fields.push_back({t.name, "string", "", "Names this target"});
+  catalog.addRepresentation(list);
+  RepresentationInfo current;
+  current.name = kCurrentTarget;
+  current.type = "CurrentTarget";
+  current.role = RepresentationRole::Internal;
+  current.description = "The target the mission works on";
+  current.fields = {{"name", "string", "", ""},
+                    {"acquired", "bool", "", "Found and centred by ScanForTarget"},
+                    {"analysed", "bool", "", "Reached by GoToTarget"}};
+  catalog.addRepresentation(current);
+  RepresentationInfo sightings;
+  sightings.name = kTargetSightings;
+  sightings.type = "TargetSightings";
+  sightings.role = RepresentationRole::Internal;
+  sightings.description = "What the last stereo frame showed of each target";
+  sightings.fields = {{"frame", "int", "", ""},
+                      {"stamp", "double", "s", ""},
+                      {"mast_yaw", "double", "rad", ""},
+                      {"seen", "string", "", "The targets in view, comma-separated"}};
+  catalog.addRepresentation(sightings);
+  for (const auto& t : targets) {
+    mission::SymbolInfo s;
+    s.name = symbolOf(t.name);
+    s.kind = mission::SymbolInfo::Kind::Field;
+    s.representation = kTargetList;
+    s.field = t.name;
+    s.description = "The target '" + t.name + "' of the list";
+    catalog.addSymbol(s);
+  }
+}
+
+void registerTargetBehaviours(BehaviourRegistry& registry) {
+  auto add = [&](auto tag) {
+    using B = typename decltype(tag)::type;
+    if (registry.find(B::manifest().name) == nullptr) registry.add<B>();
+  };
+  add(std::common_type<SelectCurrentTarget>{});
+  add(std::common_type<ScanForTarget>{});
+  add(std::common_type<TrackTarget>{});
+  add(std::common_type<GoToTarget>{});
+  add(std::common_type<UpdateTargetList>{});
+  add(std::common_type<LookForTargets>{});
+  add(std::common_type<MaintainSafeDistance>{});
+  add(std::common_type<AvoidObstacles>{});
+}
+
+}  // namespace robot
+}  // namespace sstar
