@@ -20,6 +20,8 @@
   <!-- Which representation maps to which topic (docs/executive.md). -->
   <arg name="bindings" default="$(find sstar_launch)/config/sim_rover_bindings.yaml"/>
   <arg name="rviz" default="false"/>
+  <!-- The target list (docs/executive.md, "Targets"): the target_field world's. -->
+  <arg name="targets" default="$(find sstar_launch)/config/targets.yaml"/>
 
   <include file="$(find sstar_launch)/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -33,6 +35,7 @@
   <group ns="$(arg rover)">
     <node pkg="sstar_mission" type="executive" name="executive" output="screen" required="true">
       <rosparam command="load" file="$(arg bindings)"/>
+      <rosparam command="load" file="$(arg targets)"/>
       <param name="mission_file" value="$(arg mission)"/>
       <param name="trace_file" value="$(arg trace_file)"/>
       <param name="default_behaviour" value="$(arg default_behaviour)"/>

@@ -41,7 +41,7 @@ CompleteNetwork completeNetwork(const std::vector<const BehaviourManifest*>& man
   }
   std::vector<const BehaviourManifest*> candidates;
   for (const auto* m : manifests) {
-    if (m->reactive) candidates.push_back(m);
+    if (m->reactive && m->enumerated) candidates.push_back(m);
   }
   for (bool changed = true; changed;) {
     changed = false;

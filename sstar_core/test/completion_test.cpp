@@ -30,6 +30,21 @@ TEST(Completion, SensorsBringInTheirReactiveBehaviours) {
   }
 }
 
+// A reactive behaviour that is not `enumerated` is never added on its own,
+// however connected: only a mission that names it runs it.
+TEST(Completion, ANotEnumeratedReactiveBehaviourIsNotAdded) {
+  BehaviourManifest avoid;
+  avoid.name = "Avoid";
+  avoid.reactive = true;
+  avoid.start_mode = StartMode::OnTrigger;
+  avoid.inputs = {SlotSpec{"sonar", "", "Sonar", true, ""}};
+  BehaviourManifest same = avoid;
+  same.name = "AvoidToo";
+  same.enumerated = false;
+  auto c = completeNetwork({&avoid, &same}, {"Sonar"}, {});
+  EXPECT_EQ(c.supporting, (std::vector<std::string>{"Avoid"}));
+}
+
 TEST(Completion, NothingConnectedNothingAdded) {
   BehaviourRegistry r;
   sstar_examples::registerBumpAndTurn(r);

@@ -189,6 +189,11 @@ TEST(Targets, LookForTargetsMeasuresBearingAndStereoRange) {
   FakeField f({red(4.0, 1.0), blue(6.0, -8.0)});  // blue is out of view
   auto& look = f.add("LookForTargets");
   f.net->activate(look);
+  // No target worked on: no vision at all.
+  for (int k = 0; k < 30; ++k) f.step();
+  EXPECT_EQ(f.targets.sightings->get().frame, 0);
+  EXPECT_EQ(f.targets.sightings->version(), 0u);
+  f.targets.current->set(CurrentTarget{"red", false, false}, "test", f.clock->now());
   for (int k = 0; k < 30; ++k) f.step();
   const TargetSightings s = f.targets.sightings->get();
   ASSERT_GT(s.frame, 0);
@@ -204,6 +209,12 @@ TEST(Targets, LookForTargetsMeasuresBearingAndStereoRange) {
   EXPECT_NEAR(r->y, 1.0, 0.2);
   ASSERT_NE(s.find("blue"), nullptr);
   EXPECT_FALSE(s.find("blue")->seen);
+  // Analysed: it stops looking.
+  f.targets.current->set(CurrentTarget{"red", true, true}, "test", f.clock->now());
+  f.step();
+  const uint64_t v = f.targets.sightings->version();
+  for (int k = 0; k < 30; ++k) f.step();
+  EXPECT_EQ(f.targets.sightings->version(), v);
 }
 
 TEST(Targets, ScanTurnsTheMastUntilTheTargetIsCentred) {

@@ -69,6 +69,11 @@ struct BehaviourManifest {
   /// Supporting reactive behaviour: armed when the network starts and armed
   /// again after each end (5.3, 5.4). Such behaviours normally use OnTrigger.
   bool reactive = false;
+  /// A reactive behaviour the sensor enumeration of 5.3 may add to a network
+  /// as a supporting behaviour (completeNetwork). False: reactive only as a
+  /// mission names it (an ensure behaviour that takes over only when its
+  /// trigger says so, such as AvoidObstacles), never added on its own.
+  bool enumerated = true;
   /// Its incompatible list is a prohibition (a while-ensure block's `!B()`):
   /// sent the moment it starts even if it is itself inhibited, because it
   /// never needs to execute in order to end. Ordinary behaviours send their

@@ -697,8 +697,9 @@ ParsedBehaviour readBehaviour(Reader& r, const YAML::Node& node, Span at) {
   ParsedBehaviour p;
   BehaviourManifest& bm = p.manifest;
   MapView m(r, node, at, "a behaviour",
-            {"name", "description", "termination", "start_mode", "reactive", "prohibits", "instant",
-             "period", "duration_estimate", "incompatible", "inputs", "outputs", "params"});
+            {"name", "description", "termination", "start_mode", "reactive", "enumerated",
+             "prohibits", "instant", "period", "duration_estimate", "incompatible", "inputs",
+             "outputs", "params"});
   p.entry = m.where();
   if (!m.isMap()) {
     p.ok = false;
@@ -723,6 +724,7 @@ ParsedBehaviour readBehaviour(Reader& r, const YAML::Node& node, Span at) {
     modes_ok = modes_ok && !m.has("start_mode");
   }
   for (auto [key, flag] : {std::pair<const char*, bool*>{"reactive", &bm.reactive},
+                           {"enumerated", &bm.enumerated},
                            {"prohibits", &bm.prohibits},
                            {"instant", &bm.instant}}) {
     if (auto b = m.boolean(key)) {

@@ -169,13 +169,18 @@ void makeCurrent(const CycleContext& ctx, size_t current_out, const std::string&
   c->acquired = acquired;
 }
 
+/// How far the behaviours turn the mast either side: the rover's pan joint
+/// stops at 170 degrees (urdf/urdf/sstar_rover.urdf); a target behind and
+/// to the side is centred short of the stop.
+constexpr double kMaxMastYaw = 160 * kDeg;
+
 /// A mast command that only turns: the other joints as measured.
 MastTarget turnedTo(const MastState& m, double yaw) {
   MastTarget t;
   t.height = m.height;
   t.roll = m.roll;
   t.pitch = m.pitch;
-  t.yaw = std::clamp(yaw, -M_PI / 2, M_PI / 2);
+  t.yaw = std::clamp(std::remainder(yaw, 2 * M_PI), -kMaxMastYaw, kMaxMastYaw);
   return t;
 }
 
@@ -254,7 +259,7 @@ class UpdateTargetList final : public PureBehaviour {
 /// ranges, positions in the odometry frame).
 class LookForTargets final : public PureBehaviour {
  public:
-  enum In { kStereoIn, kMastIn, kPoseIn, kListIn };
+  enum In { kStereoIn, kMastIn, kPoseIn, kListIn, kCurrentIn };
   enum Out { kSightingsOut };
   static BehaviourManifest manifest() {
     BehaviourManifest m;
@@ -263,7 +268,8 @@ class LookForTargets final : public PureBehaviour {
     m.inputs = {slot("stereo", "StereoCameraImage", kStereoCameraImage, true, "The camera"),
                 slot("mast", "MastState", kMastState, false, "Where the camera looks"),
                 slot("pose", "Pose", kPose, false, "Odometry"),
-                slot("list", "TargetList", kTargetList, false, "What to look for")};
+                slot("list", "TargetList", kTargetList, false, "What to look for"),
+                slot("current", "CurrentTarget", kCurrentTarget, false, "Whether to look")};
     m.outputs = {slot("sightings", "TargetSightings", kTargetSightings, false)};
     m.termination = Termination::Continuous;
     m.start_mode = StartMode::OnTrigger;
@@ -271,16 +277,19 @@ class LookForTargets final : public PureBehaviour {
     return m;
   }
   explicit LookForTargets(const InstanceConfig&) {}
+  /// Vision costs a few milliseconds a frame: it runs only while a mission
+  /// works on a target (one is current and not yet analysed), so a mission
+  /// that has nothing to do with targets pays nothing.
   bool relevant(const CycleContext& ctx) override {
-    const TargetList list = ctx.get<TargetList>(kListIn);
-    return list.head() != nullptr;  // nothing to look for: no vision
+    const CurrentTarget c = ctx.get<CurrentTarget>(kCurrentIn);
+    return !c.name.empty() && !c.analysed;
   }
   CycleResult cycle(CycleContext& ctx) override {
     const StereoFrame f = ctx.get<StereoFrame>(kStereoIn);
     if (!f.left || !f.right || f.frame == last_frame_) return CycleResult::Continue;
     last_frame_ = f.frame;
     const TargetList list = ctx.get<TargetList>(kListIn);
-    if (list.head() == nullptr) return CycleResult::Continue;
+    if (!relevant(ctx) || list.targets.empty()) return CycleResult::Continue;
     try {
       see(ctx, f, list);
     } catch (const std::invalid_argument& e) {
@@ -423,21 +432,32 @@ class ScanForTarget final : public PureBehaviour {
       sweep_ = {mast.yaw, 0.0, 45 * kDeg, 90 * kDeg, -45 * kDeg, -90 * kDeg};
       next_ = 0;
       commanded_frame_ = ctx.get<TargetSightings>(kSightingsIn).frame;
+      commanded_at_ = ctx.now();
       frames_here_ = 0;
+      centrings_ = 0;
       return CycleResult::Continue;
     }
     const TargetSightings seen = ctx.get<TargetSightings>(kSightingsIn);
     const Sighting* s = freshSighting(seen, name_, commanded_frame_);
     if (s == nullptr) return CycleResult::Continue;  // no new frame since the last command
-    if (mast.busy) return CycleResult::Continue;      // the picture was taken while turning
+    // The picture was taken while turning (a mast that says it is busy for
+    // more than 3 s is taken at its word no longer).
+    if (mast.busy && toSeconds(ctx.now() - commanded_at_) < 3.0) return CycleResult::Continue;
     if (s->seen) {
       if (std::abs(s->camera_bearing) <= kCentred) {
         makeCurrent(ctx, kCurrentOut, name_, true);
         return CycleResult::Succeeded;
       }
+      if (++centrings_ > kMaxCentrings) {
+        ctx.raise(ExceptionKind::RuntimeError,
+                  "target '" + name_ + "' seen but not centred after " +
+                      std::to_string(kMaxCentrings) + " mast moves (out of the mast's reach?)");
+        return CycleResult::Failed;
+      }
       // Centre it (the frame's mast yaw plus where it is in the image).
       ctx.set(kMastOut, turnedTo(mast, seen.mast_yaw + s->camera_bearing));
       commanded_frame_ = seen.frame;
+      commanded_at_ = ctx.now();
       return CycleResult::Continue;
     }
     // Two still frames without it here: on to the next direction.
@@ -450,10 +470,14 @@ class ScanForTarget final : public PureBehaviour {
     }
     ctx.set(kMastOut, turnedTo(mast, sweep_[next_++]));
     commanded_frame_ = seen.frame;
+    commanded_at_ = ctx.now();
     return CycleResult::Continue;
   }
 
  private:
+  static constexpr int kMaxCentrings = 12;
+  Time commanded_at_{0};
+  int centrings_ = 0;
   std::string name_;
   std::vector<double> sweep_;
   size_t next_ = 0;
@@ -673,6 +697,7 @@ class AvoidObstacles final : public PureBehaviour {
     m.incompatible = {"GoToTarget", "Wander", "MoveForward", "GotoLandmark"};
     m.start_mode = StartMode::OnTrigger;
     m.reactive = true;
+    m.enumerated = false;  // only as a mission's ensure clause asks for it
     m.period = seconds(0.1);
     m.duration_estimate = seconds(3);
     return m;
