@@ -37,7 +37,10 @@ class TrackingTest(unittest.TestCase):
 
         def on_trace(e):
             trace.append(e)
-            if "GoToTarget" in e.instance and e.to_state == BehaviourStatus.SUCCEEDED and truth[0]:
+            # Its end (not the later lines an ended instance gets when
+            # Collide's inhibitions change its counter).
+            if ("GoToTarget" in e.instance and e.to_state == BehaviourStatus.SUCCEEDED and
+                    e.from_state != BehaviourStatus.SUCCEEDED and truth[0]):
                 visits.append((e.instance, truth[0].pose.pose.position))
 
         trace_sub = rospy.Subscriber("/rover/trace", TraceEvent, on_trace, queue_size=1000)
@@ -84,7 +87,8 @@ class TrackingTest(unittest.TestCase):
             # inhibited and its TrackTarget was not.
             collide = [e for e in trace if e.instance == "Collide" and e.to_state == BehaviourStatus.RUNNING]
             self.assertTrue(collide, "the rover never bumped into anything")
-            inhibited = [e for e in trace if "GoToTarget" in e.instance and e.to_state == BehaviourStatus.INHIBITED]
+            inhibited = [e for e in trace if "GoToTarget" in e.instance and
+                         e.from_state == BehaviourStatus.RUNNING and e.to_state == BehaviourStatus.INHIBITED]
             self.assertTrue(inhibited, "GoToTarget was never inhibited")
             for e in inhibited:
                 track = e.instance.replace("GoToTarget", "TrackTarget")

@@ -58,7 +58,7 @@ TEST_P(ShippedWorld, LoadsWithoutErrors) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Worlds, ShippedWorld,
-                         ::testing::Values("empty.world.yaml", "target_field.world.yaml", "open_field.world.yaml",
+                         ::testing::Values("empty.world.yaml", "target_field.world.yaml", "open_field.world.yaml", "crate_field.world.yaml",
                                            "cluttered.world.yaml"));
 
 TEST(ShippedWorlds, EmptyHasOnlyGroundAndSky) {

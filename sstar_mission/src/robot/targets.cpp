@@ -558,7 +558,8 @@ class TrackTarget final : public PureBehaviour {
 /// its stereo range; within `distance` of it, marks it analysed (in the list
 /// with its position, and in the current target) and ends. Stands while the
 /// target is out of sight. Contributes to the locomotor (5.5.5: it sums with
-/// MaintainSafeDistance's offsets); Collide inhibits it.
+/// MaintainSafeDistance's offsets); Collide inhibits it, and once resumed it
+/// drives straight on for kDetour seconds before homing again.
 class GoToTarget final : public PureBehaviour {
  public:
   enum In { kTargetIn, kDistance, kSpeed, kSightingsIn };
@@ -586,10 +587,20 @@ class GoToTarget final : public PureBehaviour {
     if (ctx.firstCycle()) {
       name_ = targetName(ctx, kTargetIn);
       last_frame_ = 0;
+      detour_until_ = Time{0};
       if (name_.empty()) {
         ctx.raise(ExceptionKind::RuntimeError, "no current target to go to");
         return CycleResult::Failed;
       }
+    }
+    // Resumed after an inhibition (Collide backed away and turned): drive on
+    // as it now heads for a while before homing again, to get past what it
+    // hit (homing at once would lead straight back into it: the thesis's
+    // "infinite cycle of approach and evasion", 5.5.5).
+    if ((ctx.wakeReasons() & kWakeResumed) != 0) detour_until_ = ctx.now() + seconds(kDetour);
+    if (ctx.now() < detour_until_) {
+      ctx.contribute(kLocomotorOut, Velocity{0.6 * ctx.number(kSpeed), 0.0});
+      return CycleResult::Continue;
     }
     const TargetSightings seen = ctx.get<TargetSightings>(kSightingsIn);
     const Sighting* s = freshSighting(seen, name_, last_frame_);
@@ -625,8 +636,10 @@ class GoToTarget final : public PureBehaviour {
   }
 
  private:
+  static constexpr double kDetour = 3.0;  // s
   std::string name_;
   int64_t last_frame_ = 0;
+  Time detour_until_{0};
 };
 
 // --- safe distance (5.5.5) -------------------------------------------------------------
