@@ -2,7 +2,7 @@
 # (scripts/deps.sh), builds in place (build/ and devel/ at the root) and makes
 # catkin use the system /usr/bin/python3, which has the ROS Python modules.
 #
-#   make demo    run the project's main demo
+#   make demo    run the project's main demo (thesis 5.5.3 in the simulator)
 #   make test    build and run every test (unit, sanitizer, lint); non-zero on any failure
 #   make build   build everything in place
 #   make bench   build and run the benchmarks
@@ -41,9 +41,12 @@ build:
 	@scripts/deps.sh build
 	$(CATKIN_MAKE) $(CATKIN_ARGS)
 
+# Thesis 5.5.3's first mission in the simulator, headless, faster than real
+# time; writes into demo_output/ (launch_files/scripts/sstar_demo). The
+# runtime-only demo of figure 8 is `rosrun sstar_core sstar_core_demo`.
 demo: build
 	@scripts/deps.sh demo
-	source devel/setup.bash && rosrun sstar_core sstar_core_demo
+	source devel/setup.bash && rosrun sstar_launch sstar_demo -o $(ROOT)/demo_output
 
 # Unit tests (including the ThreadSanitizer stress test), the rostests of the
 # nodes and catkin_lint. Everything is built first: the rostests run the nodes,

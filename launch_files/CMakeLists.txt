@@ -5,8 +5,12 @@ find_package(catkin REQUIRED)
 
 catkin_package()
 
-install(FILES sim.launch mission.launch record.launch view_bag.launch
+install(FILES sim.launch mission.launch record.launch view_bag.launch demo.launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+# The main demo (make demo): docs in the script.
+catkin_install_python(PROGRAMS scripts/sstar_demo
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY rviz config
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
@@ -20,6 +24,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(sim.launch)
   roslaunch_add_file_check(record.launch)
   roslaunch_add_file_check(mission.launch)
+  roslaunch_add_file_check(demo.launch out:=/tmp)
   roslaunch_add_file_check(view_bag.launch bag:=/dev/null)
   add_rostest(test/sim_node.test)
   add_rostest(test/stereo.test)

@@ -24,7 +24,9 @@ test=("${build[@]}" python3-rostest python3-rosunit catkin-lint clang libclang-r
       ros-stereo-image-proc libstereo-image-proc-dev libnodeletlib-tools ros-image-proc
       "${view[@]}")
 bench=("${build[@]}" libbenchmark-dev)
-demo=("${build[@]}")
+# The demo records a bag and draws the graph, network and timeline pictures.
+demo=("${build[@]}" graphviz python3-matplotlib python3-rosbag librosbag-dev topic-tools
+      libtopic-tools-dev python3-std-msgs)
 fuzz=(clang libclang-rt-dev libyaml-cpp-dev)
 
 wanted=()
