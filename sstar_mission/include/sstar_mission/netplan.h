@@ -80,7 +80,7 @@ class IndexList {
   using iterator = uint32_t*;
   using const_iterator = const uint32_t*;
 
-  IndexList() = default;
+  IndexList() noexcept {}  // user-provided: a const IndexList may be default-initialised
   IndexList(std::initializer_list<uint32_t> values) { assign(values.begin(), values.end()); }
   IndexList(const std::vector<uint32_t>& values) { assign(values.data(), values.data() + values.size()); }
   IndexList(const IndexList& o) { assign(o.begin(), o.end()); }
