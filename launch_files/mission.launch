@@ -22,6 +22,8 @@
   <arg name="rviz" default="false"/>
   <!-- The target list (docs/executive.md, "Targets"): the target_field world's. -->
   <arg name="targets" default="$(find sstar_launch)/config/targets.yaml"/>
+  <!-- The landmarks (docs/executive.md, "Landmarks and the panorama"). -->
+  <arg name="landmarks" default="$(find sstar_launch)/config/landmarks.yaml"/>
 
   <include file="$(find sstar_launch)/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -36,6 +38,7 @@
     <node pkg="sstar_mission" type="executive" name="executive" output="screen" required="true">
       <rosparam command="load" file="$(arg bindings)"/>
       <rosparam command="load" file="$(arg targets)"/>
+      <rosparam command="load" file="$(arg landmarks)"/>
       <param name="mission_file" value="$(arg mission)"/>
       <param name="trace_file" value="$(arg trace_file)"/>
       <param name="default_behaviour" value="$(arg default_behaviour)"/>

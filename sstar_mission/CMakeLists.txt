@@ -40,7 +40,7 @@ add_dependencies(sstar_mission_compiler ${catkin_EXPORTED_TARGETS})
 # The robot as the network sees it (no ROS): its representations, the
 # standard behaviours and target tracking with sstar_vision (docs/executive.md).
 add_library(sstar_mission_robot src/robot/robot.cpp src/robot/behaviours.cpp
-  src/robot/targets.cpp)
+  src/robot/targets.cpp src/robot/landmarks.cpp)
 target_include_directories(sstar_mission_robot PUBLIC include)
 target_link_libraries(sstar_mission_robot PUBLIC sstar_mission_compiler
   PRIVATE ${sstar_vision_LIBRARIES})
@@ -92,6 +92,7 @@ if(CATKIN_ENABLE_TESTING)
     test/elaborate_test.cpp
     test/golden_test.cpp
     test/ir_test.cpp
+    test/landmarks_test.cpp
     test/lexer_test.cpp
     test/missionc_test.cpp
     test/netplan_test.cpp
@@ -108,6 +109,15 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(sstar_mission_test PRIVATE
       SSTAR_MISSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       SSTAR_MISSIONC="$<TARGET_FILE:sstar_missionc>")
+    # The landmark tests render the rover's stereo pair in the target field
+    # with the simulator (sstar_sim, a test dependency only) and read the
+    # rover's URDF (test/landmark_rig.h).
+    find_package(sstar_sim REQUIRED)
+    target_link_libraries(sstar_mission_test ${sstar_sim_LIBRARIES})
+    target_include_directories(sstar_mission_test SYSTEM PRIVATE ${sstar_sim_INCLUDE_DIRS})
+    target_compile_definitions(sstar_mission_test PRIVATE
+      SSTAR_SIM_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../sstar_sim"
+      SSTAR_DESCRIPTION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../urdf")
   endif()
   # The picture tools' unittest, run through rostest so catkin collects it.
   find_package(rostest REQUIRED)

@@ -40,4 +40,6 @@
   <exec_depend>graphviz</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <!-- The landmark tests render the rover's cameras with the simulator. -->
+  <test_depend>sstar_sim</test_depend>
 </package>

@@ -32,6 +32,7 @@
 #include "sstar_mission/diagnostics.h"
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
+#include "sstar_mission/landmarks.h"
 #include "sstar_mission/robot.h"
 #include "sstar_mission/targets.h"
 #include "sstar_mission/trace_writer.h"
@@ -113,6 +114,12 @@ struct ExecutiveOptions {
   /// are in the catalog. Empty: no targets (the vision behaviour then
   /// never runs). Throws std::invalid_argument for an invalid list.
   std::vector<robot::TargetSpec> targets;
+  /// The landmarks (landmarks.h), at their map positions; the missions name
+  /// them as representations (A, B). Empty: none (a mission naming one is
+  /// rejected). Throws std::invalid_argument for an invalid list.
+  std::vector<robot::LandmarkSpec> landmarks;
+  /// Where the left camera sits on the rover (default: the S* rover's URDF).
+  robot::CameraMount camera_mount;
 };
 
 class Executive {
@@ -126,6 +133,7 @@ class Executive {
   Network& network() { return *net_; }
   const robot::RobotRepresentations& robot() const { return robot_; }
   const robot::TargetRepresentations& targets() const { return targets_; }
+  const robot::LandmarkRepresentations& landmarks() const { return landmarks_; }
   const Catalog& catalog() const { return catalog_; }
   /// The supporting and default behaviour instances (they outlive missions).
   const std::vector<BehaviourInstance*>& supporting() const { return supporting_; }
@@ -169,6 +177,7 @@ class Executive {
   TraceBuffer buffer_;
   std::unique_ptr<Network> net_;
   robot::TargetRepresentations targets_;
+  robot::LandmarkRepresentations landmarks_;
   robot::RobotRepresentations robot_;
   Catalog catalog_;
   std::unique_ptr<TraceWriter> writer_;

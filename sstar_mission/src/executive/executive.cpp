@@ -78,9 +78,11 @@ Executive::Executive(ExecutiveOptions options)
     : options_(std::move(options)),
       registry_(options_.registry != nullptr ? options_.registry : &BehaviourRegistry::global()) {
   robot::validateTargets(options_.targets);
+  robot::validateLandmarks(options_.landmarks);
   if (options_.registry == nullptr) {
     robot::registerRobotBehaviours(BehaviourRegistry::global());
     robot::registerTargetBehaviours(BehaviourRegistry::global());
+    robot::registerLandmarkBehaviours(BehaviourRegistry::global());
   }
   NetworkOptions no;
   no.clock = options_.clock;
@@ -90,9 +92,12 @@ Executive::Executive(ExecutiveOptions options)
   net_ = std::make_unique<Network>(no);
   robot_ = robot::addRobotRepresentations(*net_);
   targets_ = robot::addTargetRepresentations(*net_, options_.targets);
+  // Before the supporting behaviours: LookForLandmarks is one, and reads them.
+  landmarks_ = robot::addLandmarkRepresentations(*net_, options_.landmarks, options_.camera_mount);
   catalog_ = Catalog::fromRegistry(*registry_);
   robot::addRobotToCatalog(catalog_);
   robot::addTargetsToCatalog(catalog_, options_.targets);
+  robot::addLandmarksToCatalog(catalog_, options_.landmarks);
   if (options_.trace != nullptr) writer_ = std::make_unique<TraceWriter>(*options_.trace);
 
   // The default behaviour's type is never a supporting behaviour, even when

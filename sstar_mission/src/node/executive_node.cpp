@@ -238,6 +238,7 @@ class ExecutiveNode {
     o.workers = static_cast<unsigned>(std::max(0, workers));
     pnh_.param<std::string>("default_behaviour", o.default_behaviour, "");
     o.targets = readTargets();
+    o.landmarks = readLandmarks();
     o.trace = trace_file_.is_open() ? &trace_file_ : nullptr;
     o.on_transition = [this](const sstar::TraceRecord& r, uint64_t) {
       if (live_) onTransition(r);
@@ -398,6 +399,47 @@ class ExecutiveNode {
       throw std::runtime_error("~targets: " + e.getMessage() + " (docs/executive.md has the format)");
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string("~targets: ") + e.what());
+    }
+    return out;
+  }
+
+  /// ~landmarks: [{name, x, y, radius, height, colour: [r, g, b],
+  /// texture_colour: [r, g, b], min_light, max_light}] in the map frame
+  /// (docs/executive.md, "Landmarks"); none when the parameter is not set.
+  std::vector<robot::LandmarkSpec> readLandmarks() {
+    std::vector<robot::LandmarkSpec> out;
+    XmlRpc::XmlRpcValue cfg;
+    if (!pnh_.getParam("landmarks", cfg)) return out;
+    auto paint = [&](XmlRpc::XmlRpcValue& c, const std::string& where) {
+      if (c.getType() != XmlRpc::XmlRpcValue::TypeArray || c.size() != 3) {
+        throw std::runtime_error(where + " must be [r, g, b] in [0, 1]");
+      }
+      return robot::Paint{number(c[0]), number(c[1]), number(c[2])};
+    };
+    try {
+      if (cfg.getType() != XmlRpc::XmlRpcValue::TypeArray) {
+        throw std::runtime_error("~landmarks: a list of landmarks expected");
+      }
+      for (int i = 0; i < cfg.size(); ++i) {
+        XmlRpc::XmlRpcValue& l = cfg[i];
+        const std::string where = "~landmarks[" + std::to_string(i) + "]";
+        robot::LandmarkSpec spec;
+        spec.name = static_cast<std::string>(l["name"]);
+        spec.x = number(l["x"]);
+        spec.y = number(l["y"]);
+        if (l.hasMember("radius")) spec.radius = number(l["radius"]);
+        if (l.hasMember("height")) spec.height = number(l["height"]);
+        spec.colour = paint(l["colour"], where + ".colour");
+        spec.pattern = paint(l["texture_colour"], where + ".texture_colour");
+        if (l.hasMember("min_light")) spec.min_light = number(l["min_light"]);
+        if (l.hasMember("max_light")) spec.max_light = number(l["max_light"]);
+        out.push_back(spec);
+      }
+      robot::validateLandmarks(out);
+    } catch (const XmlRpc::XmlRpcException& e) {
+      throw std::runtime_error("~landmarks: " + e.getMessage() + " (docs/executive.md has the format)");
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("~landmarks: ") + e.what());
     }
     return out;
   }

@@ -27,6 +27,7 @@
 #include "sstar_mission/diagnostics.h"
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
+#include "sstar_mission/landmarks.h"
 #include "sstar_mission/robot.h"
 #include "sstar_mission/targets.h"
 #include "sstar_mission/source.h"
@@ -311,9 +312,11 @@ int run(const Options& o) {
     sstar::BehaviourRegistry registry;
     sstar::robot::registerRobotBehaviours(registry);
     sstar::robot::registerTargetBehaviours(registry);
+    sstar::robot::registerLandmarkBehaviours(registry);
     catalog = Catalog::fromRegistry(registry);
     sstar::robot::addRobotToCatalog(catalog);
     sstar::robot::addTargetsToCatalog(catalog, sstar::robot::targetFieldTargets());
+    sstar::robot::addLandmarksToCatalog(catalog, sstar::robot::targetFieldLandmarks());
     catalog.default_behaviour = "Wander";
   }
   bool catalog_ok = true;

@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""rostest: the chapter-3 panorama mission (thesis 3.1.5,
+missions/panorama_3_1_5_fixed.sstar) in the target field (panorama.test).
+Asserted from the trace, the exceptions, the mirrors and the ground truth:
+
+- the mission succeeds with no exception at all (no `speed == 0` violation
+  while a W1 block runs, no failed behaviour);
+- eight snapshots are taken, each after the mast turned 45 degrees more
+  (TurnCamera between them), and the last panorama holds four;
+- both landmarks are found, and the localisation is within 0.3 m of where
+  the rover really is;
+- the approach is done: GotoLandmark ends with the rover within 2.2 m of
+  landmark A (1.5 m from the camera to its axis, by stereo), TrackLandmark
+  stopped when it did (`within`).
+"""
+import math
+import unittest
+
+import rospy
+import rostest
+from nav_msgs.msg import Odometry
+from sstar_msgs.msg import (BehaviourStatus, ExceptionRecord, MissionStatus, RepresentationState,
+                            TraceEvent)
+from std_msgs.msg import String
+from wait_util import wait_for
+
+
+def fields(rep):
+    out = {}
+    for f in rep.fields:
+        out[f.name] = {0: f.boolean, 1: f.integer, 2: f.number, 3: f.text}.get(f.kind, f.text)
+    return out
+
+
+class PanoramaTest(unittest.TestCase):
+    def test_the_panorama_mission(self):
+        rospy.init_node("panorama_test")
+        trace, statuses, exceptions, truth, reps = [], [], [], [None], {}
+        at_goto_end = []
+
+        def on_trace(e):
+            trace.append(e)
+            if (e.instance.endswith("GotoLandmark") and e.to_state == BehaviourStatus.SUCCEEDED and
+                    e.from_state != BehaviourStatus.SUCCEEDED and truth[0]):
+                at_goto_end.append(truth[0].pose.pose.position)
+
+        subs = [rospy.Subscriber("/rover/trace", TraceEvent, on_trace, queue_size=1000),
+                rospy.Subscriber("/rover/mission_status", MissionStatus, statuses.append),
+                rospy.Subscriber("/rover/exceptions", ExceptionRecord, exceptions.append, queue_size=100)]
+        for name in ("Panorama", "Localization", "A", "B"):
+            subs.append(rospy.Subscriber("/rover/representations/" + name, RepresentationState,
+                                         lambda m: reps.__setitem__(m.name, fields(m))))
+        rospy.Subscriber("/rover/ground_truth", Odometry, lambda m: truth.__setitem__(0, m))
+        pub = rospy.Publisher("/rover/mission", String, queue_size=1, latch=True)
+        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0 and truth[0] is not None and
+                                 all(s.get_num_connections() > 0 for s in subs[:3])))
+        with open(rospy.get_param("~mission_file")) as f:
+            pub.publish(String(f.read()))
+        ended = (MissionStatus.SUCCEEDED, MissionStatus.FAILED, MissionStatus.ABORTED, MissionStatus.REJECTED)
+        self.assertTrue(wait_for(lambda: any(s.state in ended for s in statuses), timeout=400),
+                        "the mission did not end")
+        final = [s for s in statuses if s.state in ended][0]
+        self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
+        rospy.sleep(0.5)  # the last mirrors
+        self.assertEqual([(e.kind, e.source, e.what) for e in exceptions], [])
+
+        def ends(suffix):
+            return [e for e in trace if e.instance.split("/")[-1].startswith(suffix) and
+                    e.to_state == BehaviourStatus.SUCCEEDED and e.from_state != BehaviourStatus.SUCCEEDED]
+        self.assertEqual(len(ends("TakeSnapshot")), 8)
+        self.assertEqual(len(ends("TurnCamera")), 8)
+        self.assertEqual(len(ends("FindLandmark")), 2)
+        self.assertEqual(reps["Panorama"]["snapshots"], 4)
+        for name in ("A", "B"):
+            self.assertTrue(reps[name]["found"], name)
+        loc = reps["Localization"]
+        self.assertTrue(loc["valid"])
+        p = truth[0].pose.pose.position
+        self.assertLess(math.hypot(loc["x"] - p.x, loc["y"] - p.y), 0.3, (loc, p))
+        # The approach.
+        self.assertEqual(len(at_goto_end), 1)
+        g = at_goto_end[0]
+        self.assertLess(math.hypot(1.0 - g.x, 6.0 - g.y), 2.2, (g.x, g.y))
+        track = [e for e in trace if e.instance.endswith("TrackLandmark") and e.to_state == BehaviourStatus.SUCCEEDED]
+        goto = ends("GotoLandmark")
+        self.assertTrue(track and goto)
+        self.assertAlmostEqual(track[0].stamp.to_sec(), goto[0].stamp.to_sec(), delta=0.05)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("sstar_launch", "panorama", PanoramaTest)
