@@ -8,29 +8,13 @@
 #include <functional>
 #include <random>
 
+#include "behaviour_util.h"
 #include "sstar_mission/robot.h"
 
 namespace sstar::robot {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-SlotSpec input(const char* name, const char* type, const char* rep, bool trigger,
-               const char* what = "") {
-  return SlotSpec{name, type, rep, trigger, what};
-}
-SlotSpec numberSlot(const char* name) { return SlotSpec{name, "number", "", false, ""}; }
-ParamSpec numberParam(const char* name, const char* unit, double default_in_unit,
-                      const char* what) {
-  ParamSpec p;
-  p.name = name;
-  p.slot = name;
-  p.kinds = kNumberArg;
-  p.unit = unit;
-  p.default_number = default_in_unit;
-  p.description = what;
-  return p;
-}
+using namespace behaviour_util;
 SlotSpec locomotorOut() { return SlotSpec{"locomotor", "Locomotor", kLocomotor, false, ""}; }
 SlotSpec mastOut() { return SlotSpec{"mast", "CameraMast", kCameraMast, false, ""}; }
 
@@ -43,7 +27,7 @@ BehaviourManifest odometryMove(const char* name, const char* what, ParamSpec amo
   m.name = name;
   m.description = what;
   m.inputs = {numberSlot(amount.slot.c_str()), numberSlot(rate.slot.c_str()),
-              input("pose", "Pose", kPose, true, "Odometry")};
+              slot("pose", "Pose", kPose, true, "Odometry")};
   m.outputs = {locomotorOut()};
   m.params = {std::move(amount), std::move(rate)};
   m.incompatible = {"Wander"};
@@ -141,7 +125,7 @@ class LocomotorMove : public PureBehaviour {
     m.name = name;
     m.description = what;
     m.inputs = {numberSlot(amount.slot.c_str()), numberSlot(limit.slot.c_str()),
-                input("state", "LocomotorState", kLocomotorState, true,
+                slot("state", "LocomotorState", kLocomotorState, true,
                       "The controller's report")};
     m.outputs = {SlotSpec{"task", "LocomotorTask", kLocomotorTask, false, ""}};
     m.params = {std::move(amount), std::move(limit)};
@@ -289,7 +273,7 @@ class MastMove : public PureBehaviour {
     BehaviourManifest m;
     m.name = name;
     m.description = what;
-    m.inputs = {input("state", "MastState", kMastState, true, "The mast's measured pose")};
+    m.inputs = {slot("state", "MastState", kMastState, true, "The mast's measured pose")};
     m.outputs = {mastOut()};
     m.period = seconds(0.1);
     m.duration_estimate = seconds(5);
@@ -395,7 +379,7 @@ class Collide final : public PureBehaviour {
     BehaviourManifest m;
     m.name = "Collide";
     m.description = "Back away from what the bumper touched and turn a random angle";
-    m.inputs = {input("collision", "CollisionSensor", kCollisionSensor, true, "The bumpers")};
+    m.inputs = {slot("collision", "CollisionSensor", kCollisionSensor, true, "The bumpers")};
     m.outputs = {locomotorOut()};
     m.incompatible = {"Wander", "MoveForward", "Turn", "DriveDistance", "TurnAngle",
                       "GoToTarget", "GotoLandmark"};
@@ -442,7 +426,7 @@ class Wander final : public PureBehaviour {
     BehaviourManifest m;
     m.name = "Wander";
     m.description = "Drive forward, veering away from obstacles ahead (the default behaviour)";
-    m.inputs = {input("proximity", "Proximity", kProximitySensor, true, "The sonar ring"),
+    m.inputs = {slot("proximity", "Proximity", kProximitySensor, true, "The sonar ring"),
                 numberSlot("speed")};
     m.outputs = {locomotorOut()};
     m.params = {numberParam("speed", "m/s", 0.3, "The cruise speed")};
@@ -476,21 +460,8 @@ class Wander final : public PureBehaviour {
 }  // namespace
 
 void registerRobotBehaviours(BehaviourRegistry& registry) {
-  auto add = [&](auto tag) {
-    using B = typename decltype(tag)::type;
-    if (registry.find(B::manifest().name) == nullptr) registry.add<B>();
-  };
-  add(std::common_type<MoveForward>{});
-  add(std::common_type<Turn>{});
-  add(std::common_type<DriveDistance>{});
-  add(std::common_type<TurnAngle>{});
-  add(std::common_type<Wait>{});
-  add(std::common_type<StandStill>{});
-  add(std::common_type<RaiseMast>{});
-  add(std::common_type<LowerMast>{});
-  add(std::common_type<TurnCamera>{});
-  add(std::common_type<Collide>{});
-  add(std::common_type<Wander>{});
+  behaviour_util::registerMissing<MoveForward, Turn, DriveDistance, TurnAngle, Wait, StandStill,
+                                  RaiseMast, LowerMast, TurnCamera, Collide, Wander>(registry);
 }
 
 }  // namespace sstar::robot

@@ -14,6 +14,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "behaviour_util.h"
 #include "sstar_vision/colour.h"
 #include "sstar_vision/landmark.h"
 #include "sstar_vision/panorama.h"
@@ -108,12 +109,9 @@ namespace robot {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-/// How far the behaviours turn the mast either side (as targets.cpp's): the
-/// rover's pan joint stops at 170 degrees (urdf/urdf/sstar_rover.urdf).
-/// FindLandmark's sweep looks within 90 degrees; centring and tracking may
-/// turn further.
-constexpr double kMaxMastYaw = 160 * kDeg;
+// kDeg and kMaxMastYaw (FindLandmark's sweep looks within 90 degrees;
+// centring and tracking may turn as far as that) and the manifest helpers.
+using namespace behaviour_util;
 
 /// `a` wrapped into (-pi, pi].
 double wrap(double a) {
@@ -252,13 +250,6 @@ vision::Intrinsics intrinsicsOf(const StereoFrame& f) {
 
 // --- specs -----------------------------------------------------------------------------
 
-bool validName(const std::string& s) {
-  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-  });
-}
-
 double saturation(const Paint& p) { return vision::rgbToHsv(p.r, p.g, p.b)[1]; }
 
 /// The vision descriptor of a landmark (landmarks.h, LandmarkSpec).
@@ -281,21 +272,6 @@ vision::LandmarkDescriptor descriptorOf(const LandmarkSpec& spec) {
 
 // --- manifests ---------------------------------------------------------------------
 
-SlotSpec slot(const char* name, const char* type, const char* rep, bool trigger,
-              const char* what = "") {
-  return SlotSpec{name, type, rep, trigger, what};
-}
-ParamSpec numberParam(const char* name, const char* unit, double default_in_unit,
-                      const char* what) {
-  ParamSpec p;
-  p.name = name;
-  p.slot = name;
-  p.kinds = kNumberArg;
-  p.unit = unit;
-  p.default_number = default_in_unit;
-  p.description = what;
-  return p;
-}
 ParamSpec landmarkParam(const char* name, const char* what) {
   ParamSpec p;
   p.name = name;
@@ -342,16 +318,6 @@ CycleResult fail(const CycleContext& ctx, const std::string& why) {
   // Why, beside the runtime's own behaviour-failed record.
   ctx.raise(ExceptionKind::RuntimeError, ctx.instanceId() + ": " + why);
   return CycleResult::Failed;
-}
-
-/// A mast command that only turns: the other joints as measured.
-MastTarget turnedTo(const MastState& m, double yaw) {
-  MastTarget t;
-  t.height = m.height;
-  t.roll = m.roll;
-  t.pitch = m.pitch;
-  t.yaw = std::clamp(wrap(yaw), -kMaxMastYaw, kMaxMastYaw);
-  return t;
 }
 
 /// What a behaviour needs of the sightings for one landmark, copied out
@@ -1351,16 +1317,8 @@ void addLandmarksToCatalog(mission::Catalog& catalog, const std::vector<Landmark
 }
 
 void registerLandmarkBehaviours(BehaviourRegistry& registry) {
-  auto add = [&](auto tag) {
-    using B = typename decltype(tag)::type;
-    if (registry.find(B::manifest().name) == nullptr) registry.add<B>();
-  };
-  add(std::common_type<TakeSnapshot>{});
-  add(std::common_type<FindLandmark>{});
-  add(std::common_type<Localize>{});
-  add(std::common_type<GotoLandmark>{});
-  add(std::common_type<TrackLandmark>{});
-  add(std::common_type<LookForLandmarks>{});
+  behaviour_util::registerMissing<TakeSnapshot, FindLandmark, Localize, GotoLandmark, TrackLandmark,
+                                  LookForLandmarks>(registry);
 }
 
 }  // namespace robot

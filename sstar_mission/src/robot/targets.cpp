@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "behaviour_util.h"
 #include "sstar_mission/robot.h"
 #include "sstar_vision/pipeline.h"
 
@@ -102,14 +103,7 @@ void TargetListRepresentation::fieldsLocked(std::vector<std::pair<std::string, V
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-bool validSymbolName(const std::string& s) {
-  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-  });
-}
+using namespace behaviour_util;
 
 std::string symbolOf(const std::string& name) {
   std::string s = name;
@@ -117,21 +111,6 @@ std::string symbolOf(const std::string& name) {
   return s + "_TARGET";
 }
 
-SlotSpec slot(const char* name, const char* type, const char* rep, bool trigger,
-              const char* what = "") {
-  return SlotSpec{name, type, rep, trigger, what};
-}
-ParamSpec numberParam(const char* name, const char* unit, double default_in_unit,
-                      const char* what) {
-  ParamSpec p;
-  p.name = name;
-  p.slot = name;
-  p.kinds = kNumberArg;
-  p.unit = unit;
-  p.default_number = default_in_unit;
-  p.description = what;
-  return p;
-}
 /// The `target` parameter: a symbol naming a target (RED_TARGET), or by
 /// default the current target.
 ParamSpec targetParam() {
@@ -167,21 +146,6 @@ void makeCurrent(const CycleContext& ctx, size_t current_out, const std::string&
     c->analysed = false;
   }
   c->acquired = acquired;
-}
-
-/// How far the behaviours turn the mast either side: the rover's pan joint
-/// stops at 170 degrees (urdf/urdf/sstar_rover.urdf); a target behind and
-/// to the side is centred short of the stop.
-constexpr double kMaxMastYaw = 160 * kDeg;
-
-/// A mast command that only turns: the other joints as measured.
-MastTarget turnedTo(const MastState& m, double yaw) {
-  MastTarget t;
-  t.height = m.height;
-  t.roll = m.roll;
-  t.pitch = m.pitch;
-  t.yaw = std::clamp(std::remainder(yaw, 2 * M_PI), -kMaxMastYaw, kMaxMastYaw);
-  return t;
 }
 
 // --- the list ---------------------------------------------------------------------
@@ -744,7 +708,7 @@ void validateTargets(const std::vector<TargetSpec>& targets) {
   for (size_t k = 0; k < targets.size(); ++k) {
     const TargetSpec& t = targets[k];
     const std::string which = "target " + std::to_string(k + 1) + " ('" + t.name + "')";
-    if (!validSymbolName(t.name)) {
+    if (!validName(t.name)) {
       throw std::invalid_argument(which + ": the name must be letters, digits and '_', "
                                           "not starting with a digit");
     }
@@ -819,18 +783,9 @@ void addTargetsToCatalog(mission::Catalog& catalog, const std::vector<TargetSpec
 }
 
 void registerTargetBehaviours(BehaviourRegistry& registry) {
-  auto add = [&](auto tag) {
-    using B = typename decltype(tag)::type;
-    if (registry.find(B::manifest().name) == nullptr) registry.add<B>();
-  };
-  add(std::common_type<SelectCurrentTarget>{});
-  add(std::common_type<ScanForTarget>{});
-  add(std::common_type<TrackTarget>{});
-  add(std::common_type<GoToTarget>{});
-  add(std::common_type<UpdateTargetList>{});
-  add(std::common_type<LookForTargets>{});
-  add(std::common_type<MaintainSafeDistance>{});
-  add(std::common_type<AvoidObstacles>{});
+  behaviour_util::registerMissing<SelectCurrentTarget, ScanForTarget, TrackTarget, GoToTarget,
+                                  UpdateTargetList, LookForTargets, MaintainSafeDistance,
+                                  AvoidObstacles>(registry);
 }
 
 }  // namespace robot
