@@ -840,8 +840,7 @@ Instantiated build(Plan& plan, sstar::Network& net, sstar::GroupId group) {
   // vectors and the description keep their capacity from rule to rule
   // instead of being allocated for each of a million rules.
   sstar::TemporalRule t;
-  for (size_t at = 0; at < plan.rules.size(); ++at) {
-    const PlanRule& r = plan.rules[at];
+  for (const auto& r : plan.rules) {
     t.sources.clear();
     t.targets.clear();
     t.unless_activated.clear();
