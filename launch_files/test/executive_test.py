@@ -132,7 +132,7 @@ class ExecutiveTest(unittest.TestCase):
         self.assertIn("x", fields)
         self.assertGreater(got[0].version, 0)
         status = []
-        rospy.Subscriber("/rover/status/Collide", BehaviourStatus, status.append)
+        rospy.Subscriber("/rover/status/executive/Collide", BehaviourStatus, status.append)
         self.assertTrue(wait_for(lambda: status, 30))
         self.assertEqual(status[0].behaviour, "Collide")
         # The rviz markers: every one with a frame (rviz drops those without,
@@ -150,7 +150,7 @@ class ExecutiveTest(unittest.TestCase):
         self.assertEqual(first.state, MissionStatus.RUNNING, first.message)
 
         def collide(snapshot):
-            return [s for s in snapshot.statuses if s.instance == "Collide"][0]
+            return [s for s in snapshot.statuses if s.instance == "executive/Collide"][0]
 
         self.assertTrue(wait_for(lambda: self.states and collide(self.states[-1]).inhibitions == 1))
         # The next mission inhibits nothing: every counter must be back at zero.

@@ -85,7 +85,7 @@ class TrackingTest(unittest.TestCase):
         if collisions:
             # Collide ran; while it did, the GoToTarget then going was
             # inhibited and its TrackTarget was not.
-            collide = [e for e in trace if e.instance == "Collide" and e.to_state == BehaviourStatus.RUNNING]
+            collide = [e for e in trace if e.instance == "executive/Collide" and e.to_state == BehaviourStatus.RUNNING]
             self.assertTrue(collide, "the rover never bumped into anything")
             inhibited = [e for e in trace if "GoToTarget" in e.instance and
                          e.from_state == BehaviourStatus.RUNNING and e.to_state == BehaviourStatus.INHIBITED]

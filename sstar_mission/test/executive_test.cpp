@@ -72,7 +72,7 @@ TEST(Executive, SupportingAndDefaultBehavioursRunWithoutAMission) {
   Rig rig;
   ASSERT_NE(rig.exec->defaultBehaviour(), nullptr);
   EXPECT_EQ(rig.exec->defaultBehaviour()->behaviour(), "Wander");
-  auto* collide = rig.exec->network().instance("Collide");
+  auto* collide = rig.exec->network().instance("executive/Collide");
   ASSERT_NE(collide, nullptr);
   EXPECT_EQ(collide->state(), BehaviourState::Active);  // armed
   EXPECT_EQ(rig.exec->report().state, MissionState::Idle);
@@ -153,7 +153,7 @@ TEST(Executive, AReplacedMissionLeavesNoInhibitionHeldAndTheReflexesKeepRunning)
             MissionState::Running)
       << rig.exec->report().diagnostics_text;
   rig.run(0.5);
-  auto* collide = rig.exec->network().instance("Collide");
+  auto* collide = rig.exec->network().instance("executive/Collide");
   ASSERT_NE(collide, nullptr);
   EXPECT_EQ(collide->status().inhibitions, 1u);
   EXPECT_EQ(collide->state(), BehaviourState::Inhibited);
@@ -253,6 +253,32 @@ TEST(Executive, AMissionNeedingARepresentationTheRobotLacksIsRejected) {
   MissionReport r = rig.exec->submit("m", "start move forward (A) end");
   EXPECT_EQ(r.state, MissionState::Rejected);
   EXPECT_EQ(rig.exec->report().state, MissionState::Rejected);
+}
+
+// The executive's own instances have ids of their own, so a mission may
+// name the default and the supporting behaviours (figure 8 as a mission).
+TEST(Executive, AMissionMayNameTheExecutivesOwnBehaviours) {
+  Rig rig;
+  EXPECT_EQ(rig.exec->defaultBehaviour()->id(), "executive/Wander");
+  MissionReport r = rig.exec->submit("fig8", "start Wander() ends with Wait(2s) end");
+  ASSERT_EQ(r.state, MissionState::Running) << r.diagnostics_text;
+  ASSERT_NE(rig.exec->network().instance("Wander"), nullptr);
+  ASSERT_TRUE(rig.runUntil(MissionState::Succeeded, 10));
+  rig.step();
+  EXPECT_FALSE(rig.exec->defaultBehaviour()->status().ended());  // activated again
+
+  // Only a top-level phase called `executive` can make one of those ids:
+  // the mission is rejected before the running one is touched.
+  ASSERT_EQ(rig.exec->submit("long", "start wait (30) end").state, MissionState::Running);
+  r = rig.exec->submit("clash", "phase executive { Collide() } start executive end");
+  EXPECT_EQ(r.state, MissionState::Rejected);
+  EXPECT_NE(r.diagnostics_text.find("instance id 'executive/Collide' is taken by one of the "
+                                    "executive's own behaviours"),
+            std::string::npos)
+      << r.diagnostics_text;
+  rig.step();
+  EXPECT_EQ(rig.exec->report().name, "long");
+  EXPECT_EQ(rig.exec->report().state, MissionState::Running);
 }
 
 }  // namespace

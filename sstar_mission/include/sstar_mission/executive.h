@@ -39,6 +39,12 @@
 
 namespace sstar::mission {
 
+/// The id prefix of the executive's own instances (group 0: the supporting
+/// behaviours and the default behaviour), e.g. `executive/Collide`, so that
+/// a mission may name the same behaviours (`Wander() ends with Wait(180s)`)
+/// without taking their ids.
+inline constexpr const char* kOwnIdPrefix = "executive/";
+
 /// Values match sstar_msgs/MissionStatus.
 enum class MissionState : uint8_t {
   Idle = 0,
@@ -136,6 +142,8 @@ class Executive {
   const robot::LandmarkRepresentations& landmarks() const { return landmarks_; }
   const Catalog& catalog() const { return catalog_; }
   /// The supporting and default behaviour instances (they outlive missions).
+  /// The executive's own instances in group 0 (the supporting behaviours
+  /// and the default behaviour), whose ids are kOwnIdPrefix + the type.
   const std::vector<BehaviourInstance*>& supporting() const { return supporting_; }
   BehaviourInstance* defaultBehaviour() const { return default_; }
 

@@ -122,14 +122,14 @@ Executive::Executive(ExecutiveOptions options)
     for (const std::string& type : completeNetwork(*registry_, sa, {}).supporting) {
       if (type == def) continue;
       InstanceConfig cfg;
-      cfg.id = type;
+      cfg.id = std::string(kOwnIdPrefix) + type;
       supporting_.push_back(&net_->addInstance(type, std::move(cfg)));
       present_.push_back(type);
     }
   }
   if (place_default && !def.empty()) {
     InstanceConfig cfg;
-    cfg.id = def;
+    cfg.id = std::string(kOwnIdPrefix) + def;
     cfg.reactive = false;  // runs while no mission does: the executive starts and stops it
     default_ = &net_->addInstance(def, std::move(cfg));
     supporting_.push_back(default_);
@@ -224,6 +224,19 @@ MissionReport Executive::submit(const std::string& name, const std::string& text
     if (!net_->representation(rep)) {
       diags.error(Span{}, "the mission needs representation '" + rep +
                               "', which this robot does not have");
+      return rejected(name, source, diags);
+    }
+  }
+  // The executive's own instances keep their ids (a mission's ids are
+  // only ever taken by the mission it replaces, whose group goes first).
+  for (const auto& pi : plan.instances) {
+    if (net_->instance(pi.id) == nullptr) continue;
+    bool own = false;
+    for (const BehaviourInstance* s : supporting_) own = own || s->id() == pi.id;
+    if (own) {
+      diags.error(Span{}, "instance id '" + pi.id +
+                              "' is taken by one of the executive's own behaviours; rename "
+                              "the top-level phase or while that makes it");
       return rejected(name, source, diags);
     }
   }

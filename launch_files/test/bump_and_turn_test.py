@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""rostest: thesis figure 8, bump-and-turn, in the cluttered world
+(bump_and_turn.test). The mission runs Wander for ~duration seconds of
+simulated time beside the executive's supporting Collide. Asserted from the
+trace, the bumpers and the rover's ground truth:
+
+- the mission succeeds, after ~duration seconds of simulated time;
+- the rover bumped into something at least ~min_bumps times, and each time
+  Collide took over: it started within 0.2 s of a bumper press, Wander was
+  inhibited while it ran and resumed when it ended;
+- Collide never started without a press before it;
+- the rover kept moving: in every ~window seconds it went at least
+  ~min_progress metres from where the window began, and it stayed in the
+  arena.
+"""
+import math
+import unittest
+
+import rospy
+import rostest
+from nav_msgs.msg import Odometry
+from sstar_msgs.msg import BehaviourStatus, BumperState, MissionStatus, TraceEvent
+from std_msgs.msg import String
+from wait_util import wait_for
+
+
+class BumpAndTurnTest(unittest.TestCase):
+    def test_wander_and_collide_keep_the_rover_moving(self):
+        rospy.init_node("bump_and_turn_test")
+        ns = rospy.get_param("~rover", "rover1")
+        duration = rospy.get_param("~duration", 180.0)
+        min_bumps = rospy.get_param("~min_bumps", 1)
+        window = rospy.get_param("~window", 30.0)
+        min_progress = rospy.get_param("~min_progress", 0.5)
+        trace, statuses, truth, presses = [], [], [], []
+        pressed = [False]
+
+        def on_bumpers(m):
+            if m.any and not pressed[0]:
+                presses.append(m.header.stamp.to_sec())
+            pressed[0] = m.any
+
+        trace_sub = rospy.Subscriber("/%s/trace" % ns, TraceEvent, trace.append, queue_size=1000)
+        status_sub = rospy.Subscriber("/%s/mission_status" % ns, MissionStatus, statuses.append)
+        rospy.Subscriber("/%s/bumpers" % ns, BumperState, on_bumpers, queue_size=100)
+        rospy.Subscriber("/%s/ground_truth" % ns, Odometry,
+                         lambda m: truth.append((m.header.stamp.to_sec(), m.pose.pose.position.x,
+                                                 m.pose.pose.position.y)), queue_size=100)
+        pub = rospy.Publisher("/%s/mission" % ns, String, queue_size=1, latch=True)
+        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0 and truth and
+                                 trace_sub.get_num_connections() > 0 and
+                                 status_sub.get_num_connections() > 0))
+        with open(rospy.get_param("~mission_file")) as f:
+            pub.publish(String(f.read()))
+        ended = (MissionStatus.SUCCEEDED, MissionStatus.FAILED, MissionStatus.ABORTED,
+                 MissionStatus.REJECTED)
+        done = lambda: any(s.state in ended for s in statuses)
+        self.assertTrue(wait_for(done, timeout=duration + 120), "the mission did not end")
+        final = [s for s in statuses if s.state in ended][0]
+        self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
+
+        def changes(instance, to_state):
+            # Real changes only (an ended instance gets more lines when its
+            # inhibition counter changes).
+            return [e.stamp.to_sec() for e in trace if e.instance == instance and
+                    e.to_state == to_state and e.from_state != to_state]
+
+        wander_start = changes("Wander", BehaviourStatus.RUNNING)
+        wander_end = changes("Wander", BehaviourStatus.SUCCEEDED)
+        self.assertTrue(wander_start and wander_end, "Wander did not run and end")
+        self.assertAlmostEqual(wander_end[0] - wander_start[0], duration, delta=1.0)
+
+        # Each Collide run: after a press, with Wander inhibited meanwhile.
+        collide_start = changes("executive/Collide", BehaviourStatus.RUNNING)
+        collide_end = changes("executive/Collide", BehaviourStatus.SUCCEEDED)
+        runs = [(s, min([e for e in collide_end if e >= s], default=None)) for s in collide_start]
+        runs = [(s, e) for s, e in runs if wander_start[0] <= s < wander_end[0]]
+        self.assertGreaterEqual(len(runs), min_bumps, (presses, collide_start))
+        inhibited = changes("Wander", BehaviourStatus.INHIBITED)
+        resumed = [t for t in wander_start[1:]]
+        for s, e in runs:
+            self.assertTrue(any(s - 0.2 <= p <= s + 0.01 for p in presses), (s, presses))
+            self.assertTrue(any(abs(t - s) < 0.05 for t in inhibited), ("not inhibited", s, inhibited))
+            if e is not None and e < wander_end[0]:
+                self.assertTrue(any(abs(t - e) < 0.05 for t in resumed), ("not resumed", e, resumed))
+
+        # Always on the move, and inside the arena.
+        moving = [(t, x, y) for t, x, y in truth if wander_start[0] <= t <= wander_end[0]]
+        self.assertGreater(len(moving), duration)  # ground truth at tens of Hz
+        for t, x, y in moving:
+            self.assertLess(max(abs(x), abs(y)), 5.0, (t, x, y))
+        start = wander_start[0]
+        while start + window <= wander_end[0]:
+            inside = [(x, y) for t, x, y in moving if start <= t <= start + window]
+            x0, y0 = inside[0]
+            furthest = max(math.hypot(x - x0, y - y0) for x, y in inside)
+            self.assertGreater(furthest, min_progress, ("stuck", start, x0, y0))
+            start += window
+
+
+if __name__ == "__main__":
+    rostest.rosrun("sstar_launch", "bump_and_turn", BumpAndTurnTest)
