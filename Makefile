@@ -79,6 +79,12 @@ bench:
 	# The reflex through ROS (its own master, started by roslaunch).
 	. devel/setup.sh && roslaunch sstar_launch reflex_bench.launch 2>&1 | \
 	  sed -n '/^Reflex through/,/missed reflexes/p'
+	# The demo mission (thesis 5.5.3, the cameras streaming, real-time factor
+	# 3): wall time against simulated time, target wall / simulated <= 0.5.
+	@scripts/deps.sh demo
+	. devel/setup.sh && rosrun sstar_launch sstar_demo -o $(ROOT)/build/bench_demo | \
+	  grep -E '^(outcome|targets analysed|simulated time)'; \
+	  echo "demo target: wall / simulated <= 0.50 (at real-time factor 3 the least it can be is 0.33)"
 
 # Every catkin_make call must repeat the devel prefix, or catkin_make falls
 # back to devel/ and overwrites the main build's devel space.

@@ -302,6 +302,68 @@ TEST(Targets, MaintainSafeDistanceSumsWithTheDrive) {
   EXPECT_DOUBLE_EQ(f.reps.locomotor->get().turn_rate, 0.0);
 }
 
+// Summed with a goal straight ahead, pure repulsion stands still in front
+// of an obstacle dead ahead (the readings either side of it cancel): the
+// field turns to one side and keeps to it, brakes at the distance, and
+// slides forward along what is beside the rover.
+TEST(Targets, MaintainSafeDistanceGoesRoundWhatIsAhead) {
+  FakeField f({});
+  InstanceConfig c;
+  c.numbers = {0.1};  // m
+  auto& keep = f.add("MaintainSafeDistance", c);
+  f.net->activate(keep);
+  f.reps.locomotor->contribute("driver", Velocity{0.3, 0.0}, f.clock->now());
+  // The simulated rover's sonars (sstar_rover.urdf): bearing and position.
+  auto sonar = [](const char* name, double range) {
+    struct Mount {
+      const char* name;
+      double bearing, x, y;
+    };
+    static const Mount kMounts[] = {{"front", 0, 0.15, 0},           {"front_left", 45, 0.1, 0.15},
+                                    {"front_right", -45, 0.1, -0.15}, {"left", 90, -0.05, 0.15},
+                                    {"right", -90, -0.05, -0.15},     {"rear_left", 135, -0.2, 0.15}};
+    for (const Mount& m : kMounts) {
+      if (std::string(m.name) == name) return RangeReading{name, m.bearing * kDeg, range, 0.1, 4.0, m.x, m.y};
+    }
+    throw std::logic_error(name);
+  };
+  auto see = [&](std::vector<RangeReading> readings) {
+    Proximity p;
+    p.readings = std::move(readings);
+    for (const auto& r : p.readings) p.min_range = std::min(p.min_range, r.range);
+    f.reps.proximity->set(p, "sonar", f.clock->now());
+    f.net->runFor(seconds(0.2));
+    return f.reps.locomotor->get();
+  };
+  // Dead ahead, symmetric, at the distance: it stops going forward and turns.
+  Velocity v = see({sonar("front", 0.1), sonar("front_left", 0.15), sonar("front_right", 0.15)});
+  EXPECT_LE(v.speed, 0.0);
+  EXPECT_GT(std::abs(v.turn_rate), 0.5);
+  const double side = v.turn_rate > 0 ? 1 : -1;
+  // Further off but still ahead: the same side (no swinging in front of it),
+  // slower.
+  v = see({sonar("front", 0.3), sonar("front_left", 0.35), sonar("front_right", 0.35)});
+  EXPECT_GT(v.turn_rate * side, 0.0);
+  EXPECT_LT(v.speed, 0.3);
+  // Once turned, it is beside the rover: forward along it, turning away.
+  v = see({sonar(side > 0 ? "right" : "left", 0.2)});
+  EXPECT_GT(v.speed, 0.3);
+  EXPECT_GT(v.turn_rate * side, 0.0);
+  // Behind and to the left: turning left swings the tail away from it.
+  v = see({sonar("rear_left", 0.15)});
+  EXPECT_GT(v.turn_rate, 0.0);
+  // Clear for longer than a second: the side is forgotten. An obstacle ahead
+  // nearer on the left is passed on the right, one nearer on the right on the left.
+  see({});
+  f.net->runFor(seconds(1.5));
+  v = see({sonar("front", 0.3), sonar("front_left", 0.25), sonar("front_right", 0.5)});
+  EXPECT_LT(v.turn_rate, 0.0);
+  see({});
+  f.net->runFor(seconds(1.5));
+  v = see({sonar("front", 0.3), sonar("front_left", 0.5), sonar("front_right", 0.25)});
+  EXPECT_GT(v.turn_rate, 0.0);
+}
+
 // 5.5.5's inhibition scheme: AvoidObstacles takes over when an obstacle is
 // nearer than its distance, inhibiting GoToTarget until it is clear.
 TEST(Targets, AvoidObstaclesInhibitsGoToTarget) {

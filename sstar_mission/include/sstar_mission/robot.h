@@ -48,6 +48,7 @@ struct RangeReading {
   double bearing = 0;  ///< rad, direction of the sensor in the base frame
   double range = std::numeric_limits<double>::infinity();  ///< m; +inf = nothing in range
   double min_range = 0, max_range = 0;                     ///< m, the sensor's limits
+  double x = 0, y = 0;  ///< m, the sensor's position in the base frame (0 0 when unknown)
 };
 
 /// The range finders (sensor "ProximitySensor", type "Proximity").

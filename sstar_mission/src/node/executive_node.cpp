@@ -661,21 +661,28 @@ class ExecutiveNode {
     r.name = m.header.frame_id;
     r.min_range = m.min_range;
     r.max_range = m.max_range;
-    // REP 117: +inf = nothing within range, -inf = too close to measure.
-    r.range = std::isinf(m.range) && m.range < 0 ? static_cast<double>(m.min_range)
-                                                  : static_cast<double>(m.range);
+    // REP 117: +inf = nothing within range, -inf = too close to measure:
+    // taken as 0 m, touching (the safe side: nearer than min_range is all
+    // that is known, so `MIN_PROXIMITY >= 10.0` fails then, even on a sonar
+    // that measures from 10 cm).
+    r.range = std::isinf(m.range) && m.range < 0 ? 0.0 : static_cast<double>(m.range);
     if (std::isnan(r.range)) r.range = std::numeric_limits<double>::infinity();
-    auto known = bearings_.find(m.header.frame_id);
-    if (known == bearings_.end()) {
+    auto known = mounts_.find(m.header.frame_id);
+    if (known == mounts_.end()) {
       try {
         auto t = tf_buffer_.lookupTransform(base_frame_, m.header.frame_id, ros::Time(0));
-        known = bearings_.emplace(m.header.frame_id, yawOf(t.transform.rotation)).first;
+        known = mounts_.emplace(m.header.frame_id, Mount{yawOf(t.transform.rotation),
+                                                         t.transform.translation.x,
+                                                         t.transform.translation.y}).first;
       } catch (const tf2::TransformException& e) {
         ROS_WARN_THROTTLE(5, "no transform %s -> %s yet: bearing taken as 0 (%s)",
                           base_frame_.c_str(), m.header.frame_id.c_str(), e.what());
       }
     }
-    r.bearing = known == bearings_.end() ? 0.0 : known->second;
+    const Mount mount = known == mounts_.end() ? Mount{} : known->second;
+    r.bearing = mount.yaw;
+    r.x = mount.x;
+    r.y = mount.y;
     robot::Proximity p;
     p.readings = ranges_;
     for (const auto& x : p.readings) {
@@ -1201,7 +1208,11 @@ class ExecutiveNode {
   double wall_stale_after_ = 3.0;
   std::map<std::string, std::vector<std::string>> sensor_topics_;
   std::vector<robot::RangeReading> ranges_;
-  std::map<std::string, double> bearings_;
+  /// A range finder's pose in the base frame (from tf, looked up once).
+  struct Mount {
+    double yaw = 0, x = 0, y = 0;
+  };
+  std::map<std::string, Mount> mounts_;
   sensor_msgs::CameraInfo info_[2];
   std::shared_ptr<robot::Image> pending_[2];
   ros::Time pending_stamp_[2];

@@ -461,7 +461,7 @@ bool analysedTarget(const TargetList& list, const CurrentTarget& current, const 
 /// when the target is analysed.
 class TrackTarget final : public PureBehaviour {
  public:
-  enum In { kTargetIn, kSightingsIn, kMastIn, kListIn, kCurrentIn };
+  enum In { kTargetIn, kSightingsIn, kMastIn, kListIn, kCurrentIn, kPoseIn };
   enum Out { kMastOut };
   static BehaviourManifest manifest() {
     BehaviourManifest m;
@@ -471,7 +471,8 @@ class TrackTarget final : public PureBehaviour {
                 slot("sightings", "TargetSightings", kTargetSightings, true, "What the camera sees"),
                 slot("mast", "MastState", kMastState, false),
                 slot("list", "TargetList", kTargetList, true),
-                slot("current", "CurrentTarget", kCurrentTarget, true)};
+                slot("current", "CurrentTarget", kCurrentTarget, true),
+                slot("pose", "Pose", kPose, false, "Odometry: where the target went when the rover turned")};
     m.outputs = {slot("mast", "CameraMast", kCameraMast, false)};
     m.params = {targetParam()};
     m.period = seconds(0.2);
@@ -484,6 +485,7 @@ class TrackTarget final : public PureBehaviour {
       name_ = targetName(ctx, kTargetIn);
       last_seen_ = ctx.now();
       last_frame_ = 0;
+      swing_ = 0;
     }
     if (analysedTarget(ctx.get<TargetList>(kListIn), ctx.get<CurrentTarget>(kCurrentIn), name_))
       return CycleResult::Succeeded;
@@ -492,9 +494,13 @@ class TrackTarget final : public PureBehaviour {
     if (s == nullptr) return CycleResult::Continue;
     last_frame_ = seen.frame;
     const MastState mast = ctx.get<MastState>(kMastIn);
+    const double heading = ctx.get<Pose2D>(kPoseIn).theta;
     if (s->seen) {
       last_seen_ = ctx.now();
-      last_yaw_ = seen.mast_yaw + s->camera_bearing;
+      // Where it is in the odometry frame: when Collide turns the rover
+      // away, the mast looks back there (a yaw relative to the rover would
+      // turn with it and lose the target).
+      last_direction_ = heading + seen.mast_yaw + s->camera_bearing;
       swing_ = 0;
       if (std::abs(s->camera_bearing) > 1.5 * kDeg && !mast.busy) {
         ctx.set(kMastOut, turnedTo(mast, seen.mast_yaw + 0.8 * s->camera_bearing));
@@ -502,9 +508,10 @@ class TrackTarget final : public PureBehaviour {
       return CycleResult::Continue;
     }
     if (toSeconds(ctx.now() - last_seen_) > 1.0 && !mast.busy) {
-      // Lost: look a little to either side of where it was, wider each time.
-      static constexpr double kSwing[] = {15, -15, 30, -30, 45, -45};
-      ctx.set(kMastOut, turnedTo(mast, last_yaw_ + kSwing[swing_ % 6] * kDeg));
+      // Lost: look where it was, then a little to either side, wider each time.
+      static constexpr double kSwing[] = {0, 15, -15, 30, -30, 45, -45};
+      const double back = std::remainder(last_direction_ - heading, 2 * M_PI);
+      ctx.set(kMastOut, turnedTo(mast, back + kSwing[swing_ % 7] * kDeg));
       ++swing_;
     }
     return CycleResult::Continue;
@@ -514,7 +521,7 @@ class TrackTarget final : public PureBehaviour {
   std::string name_;
   Time last_seen_{0};
   int64_t last_frame_ = 0;
-  double last_yaw_ = 0;
+  double last_direction_ = 0;  ///< rad, odometry frame
   unsigned swing_ = 0;
 };
 
@@ -608,23 +615,88 @@ class GoToTarget final : public PureBehaviour {
 
 // --- safe distance (5.5.5) -------------------------------------------------------------
 
-/// The repulsion of obstacles closer than `distance` plus a margin: for each
-/// sonar reading, a turn away and a slowing down, stronger the closer it
-/// is. The same field drives both schemes below.
-Velocity repulsion(const Proximity& p, double distance, double margin) {
-  Velocity v{0, 0};
-  for (const auto& r : p.readings) {
-    if (!(r.range < distance + margin) || std::abs(r.bearing) > 100 * kDeg) continue;
-    const double push = std::clamp((distance + margin - r.range) / margin, 0.0, 1.5);
-    const double front = std::max(0.0, std::cos(r.bearing));
-    v.speed -= 0.25 * push * front;
-    // Away from its side (dead ahead: to the left).
-    v.turn_rate += (r.bearing > 0 ? -1.0 : 1.0) * 0.7 * push;
+/// The field of obstacles nearer than `distance` plus a margin, as offsets
+/// to the locomotor; both 5.5.5 schemes below drive with it. Each sonar
+/// reading within reach is a point (the sensor's position plus the range
+/// along its axis, in the base frame) that pushes, linearly from 0 at the
+/// edge of the margin to 1 at `distance` (1.5 at most, nearer still):
+///   - a point in the corridor the rover sweeps going forward brakes
+///     (kBrake m/s at push 1, enough to stop GoToTarget's 0.3 m/s cruise)
+///     and turns to the side chosen to pass it on (a "swirl");
+///   - a point beside, outside the corridor, turns away from it and, while
+///     the corridor is clear, slides the rover forward, so that it follows
+///     the obstacle's edge;
+///   - a point behind pushes forward and turns so that the tail swings away
+///     from it (turning in place swings the tail into what is beside it).
+/// Pure repulsion summed with a goal's attraction has a standstill in front
+/// of an obstacle (readings to either side of it cancel, and the goal pulls
+/// straight back in): the thesis's "infinite cycle of approach and
+/// evasion". The side to pass on is chosen when the corridor first holds a
+/// point (away from the side of the corridor it is on) and kept until
+/// nothing has been within reach for kForget seconds, so the rover does not
+/// swing from side to side in front of it.
+class ObstacleField {
+ public:
+  static constexpr double kBrake = 0.35;      // m/s
+  static constexpr double kSlide = 0.25;      // m/s
+  static constexpr double kAway = 0.8;        // rad/s
+  static constexpr double kSwirl = 1.2;       // rad/s
+  static constexpr double kTail = 0.8;        // rad/s
+  static constexpr double kForget = 1.0;      // s
+  static constexpr double kHalfWidth = 0.30;  // m: the rover's 0.22 m half width and some room
+  static constexpr double kBehind = -0.10;    // m: points further back than this are behind
+
+  void reset() { side_ = 0; }
+
+  Velocity operator()(const Proximity& p, double distance, double margin, Time now) {
+    const double reach = distance + margin;
+    struct Point {
+      double x, y, push;
+    };
+    std::vector<Point> near;
+    double lean = 0;  // > 0: what is ahead is more on the left
+    bool blocked = false;  // a point in the corridor
+    for (const auto& r : p.readings) {
+      if (!(r.range < reach)) continue;
+      const Point q{r.x + r.range * std::cos(r.bearing), r.y + r.range * std::sin(r.bearing),
+                    std::clamp((reach - r.range) / margin, 0.0, 1.5)};
+      if (q.x > kBehind) {
+        lean += q.push * q.y;
+        blocked = blocked || std::abs(q.y) < kHalfWidth;
+      }
+      near.push_back(q);
+    }
+    Velocity v{0, 0};
+    for (const Point& q : near) {
+      const double left = q.y >= 0 ? 1.0 : -1.0;  // which side of the rover it is on
+      if (q.x <= kBehind) {
+        v.speed += kBrake * q.push * (std::abs(q.y) < kHalfWidth ? 1.0 : 0.0);
+        v.turn_rate += kTail * q.push * left;
+      } else if (std::abs(q.y) < kHalfWidth) {
+        // +1: turn left, keeping it on the right.
+        if (side_ == 0) side_ = lean > 0 ? -1 : 1;
+        v.speed -= kBrake * q.push;
+        v.turn_rate += kSwirl * side_ * q.push;
+      } else {
+        if (!blocked) v.speed += kSlide * q.push;  // along its edge, while the way is clear
+        v.turn_rate -= kAway * q.push * left;
+      }
+    }
+    const bool any = !near.empty();
+    if (any) {
+      last_near_ = now;
+    } else if (toSeconds(now - last_near_) > kForget) {
+      side_ = 0;
+    }
+    v.turn_rate = std::clamp(v.turn_rate, -1.5, 1.5);
+    v.speed = std::clamp(v.speed, -0.3, 0.3);
+    return v;
   }
-  v.turn_rate = std::clamp(v.turn_rate, -1.0, 1.0);
-  v.speed = std::max(v.speed, -0.3);
-  return v;
-}
+
+ private:
+  double side_ = 0;
+  Time last_near_{0};
+};
 
 /// 5.5.5, the summation scheme: an ensure behaviour that, for as long as its
 /// while block runs, adds offsets to the locomotor away from obstacles
@@ -650,10 +722,14 @@ class MaintainSafeDistance final : public PureBehaviour {
   }
   explicit MaintainSafeDistance(const InstanceConfig&) {}
   CycleResult cycle(CycleContext& ctx) override {
-    ctx.contribute(kLocomotorOut,
-                   repulsion(ctx.get<Proximity>(kProximityIn), ctx.number(kDistance), kMargin));
+    if (ctx.firstCycle()) field_.reset();
+    ctx.contribute(kLocomotorOut, field_(ctx.get<Proximity>(kProximityIn), ctx.number(kDistance),
+                                         kMargin, ctx.now()));
     return CycleResult::Continue;
   }
+
+ private:
+  ObstacleField field_;
 };
 
 /// 5.5.5, the inhibition scheme: triggered when an obstacle comes nearer
@@ -687,14 +763,18 @@ class AvoidObstacles final : public PureBehaviour {
            ctx.get<Proximity>(kProximityIn).min_range < ctx.number(kDistance);
   }
   CycleResult cycle(CycleContext& ctx) override {
+    if (ctx.firstCycle()) field_.reset();
     const Proximity p = ctx.get<Proximity>(kProximityIn);
     const double d = ctx.number(kDistance);
     if (p.min_range > d + 0.3) return CycleResult::Succeeded;
-    Velocity v = repulsion(p, d, 0.3);
+    Velocity v = field_(p, d, 0.3, ctx.now());
     if (std::abs(v.turn_rate) < 0.3) v.turn_rate = v.turn_rate < 0 ? -0.3 : 0.3;
     ctx.contribute(kLocomotorOut, v);
     return CycleResult::Continue;
   }
+
+ private:
+  ObstacleField field_;
 };
 
 }  // namespace
