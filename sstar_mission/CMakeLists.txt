@@ -9,7 +9,7 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES sstar_mission_compiler sstar_mission_robot sstar_mission_executive
-  CATKIN_DEPENDS sstar_core
+  CATKIN_DEPENDS sstar_core sstar_vision
 )
 
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
@@ -38,12 +38,13 @@ target_compile_options(sstar_mission_compiler PRIVATE -Wall -Wextra)
 add_dependencies(sstar_mission_compiler ${catkin_EXPORTED_TARGETS})
 
 # The robot as the network sees it (no ROS): its representations, the
-# standard behaviours and target tracking with sstar_vision (docs/executive.md).
+# standard behaviours, target tracking and landmarks with sstar_vision, and
+# the occupancy map (docs/executive.md). mapping.h holds an sstar_vision
+# OccupancyGrid: sstar_vision is a public dependency.
 add_library(sstar_mission_robot src/robot/robot.cpp src/robot/behaviours.cpp
-  src/robot/targets.cpp src/robot/landmarks.cpp)
+  src/robot/targets.cpp src/robot/landmarks.cpp src/robot/mapping.cpp)
 target_include_directories(sstar_mission_robot PUBLIC include)
-target_link_libraries(sstar_mission_robot PUBLIC sstar_mission_compiler
-  PRIVATE ${sstar_vision_LIBRARIES})
+target_link_libraries(sstar_mission_robot PUBLIC sstar_mission_compiler ${sstar_vision_LIBRARIES})
 target_compile_options(sstar_mission_robot PRIVATE -Wall -Wextra)
 
 # The executive without ROS: compiler + network + missions, the trace
@@ -94,6 +95,7 @@ if(CATKIN_ENABLE_TESTING)
     test/ir_test.cpp
     test/landmarks_test.cpp
     test/lexer_test.cpp
+    test/mapping_test.cpp
     test/missionc_test.cpp
     test/netplan_test.cpp
     test/parser_test.cpp

@@ -12,8 +12,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>sstar_core</depend>
-  <build_depend>sstar_vision</build_depend>
-  <exec_depend>sstar_vision</exec_depend>
+  <!-- mapping.h holds an sstar_vision OccupancyGrid: exported. -->
+  <depend>sstar_vision</depend>
   <depend>yaml-cpp</depend>
   <!-- For the executive node only: the libraries export no ROS. -->
   <build_depend>roscpp</build_depend>

@@ -33,6 +33,7 @@
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
 #include "sstar_mission/landmarks.h"
+#include "sstar_mission/mapping.h"
 #include "sstar_mission/robot.h"
 #include "sstar_mission/targets.h"
 #include "sstar_mission/trace_writer.h"
@@ -120,6 +121,12 @@ struct ExecutiveOptions {
   std::vector<robot::LandmarkSpec> landmarks;
   /// Where the left camera sits on the rover (default: the S* rover's URDF).
   robot::CameraMount camera_mount;
+  /// The occupancy map (mapping.h). With `enabled`, the network gets the
+  /// Map representation (in the catalog too) and BuildMap as a supporting
+  /// behaviour in group 0, whatever `supporting` says (it is asked for by
+  /// name; the sensor enumeration never adds it). Off by default. Throws
+  /// std::invalid_argument for invalid options.
+  robot::MapOptions map;
 };
 
 class Executive {
@@ -134,6 +141,8 @@ class Executive {
   const robot::RobotRepresentations& robot() const { return robot_; }
   const robot::TargetRepresentations& targets() const { return targets_; }
   const robot::LandmarkRepresentations& landmarks() const { return landmarks_; }
+  /// The Map representation; null unless ExecutiveOptions::map.enabled.
+  const std::shared_ptr<TypedRepresentation<robot::Map>>& map() const { return map_; }
   const Catalog& catalog() const { return catalog_; }
   /// The supporting and default behaviour instances (they outlive missions).
   const std::vector<BehaviourInstance*>& supporting() const { return supporting_; }
@@ -178,6 +187,7 @@ class Executive {
   std::unique_ptr<Network> net_;
   robot::TargetRepresentations targets_;
   robot::LandmarkRepresentations landmarks_;
+  std::shared_ptr<TypedRepresentation<robot::Map>> map_;
   robot::RobotRepresentations robot_;
   Catalog catalog_;
   std::unique_ptr<TraceWriter> writer_;

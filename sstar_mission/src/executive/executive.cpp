@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <stdexcept>
 #include <unordered_set>
 
 #include "sstar_core/completion.h"
@@ -79,11 +80,16 @@ Executive::Executive(ExecutiveOptions options)
       registry_(options_.registry != nullptr ? options_.registry : &BehaviourRegistry::global()) {
   robot::validateTargets(options_.targets);
   robot::validateLandmarks(options_.landmarks);
+  if (options_.map.enabled) options_.map.validate();
   if (options_.registry == nullptr) {
     robot::registerRobotBehaviours(BehaviourRegistry::global());
     robot::registerTargetBehaviours(BehaviourRegistry::global());
     robot::registerLandmarkBehaviours(BehaviourRegistry::global());
+    robot::registerMapBehaviours(BehaviourRegistry::global());
   }
+  if (options_.map.enabled && registry_->find("BuildMap") == nullptr)
+    throw std::invalid_argument(
+        "map building needs the behaviour BuildMap in the registry (registerMapBehaviours)");
   NetworkOptions no;
   no.clock = options_.clock;
   no.workers = options_.workers;
@@ -94,10 +100,12 @@ Executive::Executive(ExecutiveOptions options)
   targets_ = robot::addTargetRepresentations(*net_, options_.targets);
   // Before the supporting behaviours: LookForLandmarks is one, and reads them.
   landmarks_ = robot::addLandmarkRepresentations(*net_, options_.landmarks, options_.camera_mount);
+  if (options_.map.enabled) map_ = robot::addMapRepresentation(*net_, options_.map);
   catalog_ = Catalog::fromRegistry(*registry_);
   robot::addRobotToCatalog(catalog_);
   robot::addTargetsToCatalog(catalog_, options_.targets);
   robot::addLandmarksToCatalog(catalog_, options_.landmarks);
+  if (map_) robot::addMapToCatalog(catalog_);
   if (options_.trace != nullptr) writer_ = std::make_unique<TraceWriter>(*options_.trace);
 
   // The default behaviour's type is never a supporting behaviour, even when
@@ -126,6 +134,13 @@ Executive::Executive(ExecutiveOptions options)
       supporting_.push_back(&net_->addInstance(type, std::move(cfg)));
       present_.push_back(type);
     }
+  }
+  if (map_) {
+    // Not enumerated: added because map building was asked for.
+    InstanceConfig cfg;
+    cfg.id = "BuildMap";
+    supporting_.push_back(&net_->addInstance("BuildMap", std::move(cfg)));
+    present_.push_back("BuildMap");
   }
   if (place_default && !def.empty()) {
     InstanceConfig cfg;
