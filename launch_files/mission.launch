@@ -24,6 +24,9 @@
   <arg name="targets" default="$(find sstar_launch)/config/targets.yaml"/>
   <!-- The landmarks (docs/executive.md, "Landmarks and the panorama"). -->
   <arg name="landmarks" default="$(find sstar_launch)/config/landmarks.yaml"/>
+  <!-- Build the occupancy map from sonar and odometry and publish it on
+       /<rover>/map (docs/executive.md, "The occupancy map"). -->
+  <arg name="map" default="true"/>
 
   <include file="$(find sstar_launch)/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -42,6 +45,7 @@
       <param name="mission_file" value="$(arg mission)"/>
       <param name="trace_file" value="$(arg trace_file)"/>
       <param name="default_behaviour" value="$(arg default_behaviour)"/>
+      <param name="map/enabled" value="$(arg map)"/>
     </node>
   </group>
 

@@ -11,7 +11,11 @@ Asserted from the trace, the exceptions, the mirrors and the ground truth:
   the rover really is;
 - the approach is done: GotoLandmark ends with the rover within 2.2 m of
   landmark A (1.5 m from the camera to its axis, by stereo), TrackLandmark
-  stopped when it did (`within`).
+  stopped when it did (`within`);
+- the panorama is published on `panorama` (latched, rgb8): one image per
+  panorama assembled, the last of the size the Panorama representation says
+  (four snapshots 45 degrees apart: 135 + 60 degrees at the camera's 554 px
+  per radian), mostly covered.
 """
 import math
 import unittest
@@ -19,6 +23,7 @@ import unittest
 import rospy
 import rostest
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Image
 from sstar_msgs.msg import (BehaviourStatus, ExceptionRecord, MissionStatus, RepresentationState,
                             TraceEvent)
 from std_msgs.msg import String
@@ -51,6 +56,8 @@ class PanoramaTest(unittest.TestCase):
             subs.append(rospy.Subscriber("/rover/representations/" + name, RepresentationState,
                                          lambda m: reps.__setitem__(m.name, fields(m))))
         rospy.Subscriber("/rover/ground_truth", Odometry, lambda m: truth.__setitem__(0, m))
+        panoramas = []
+        rospy.Subscriber("/rover/panorama", Image, panoramas.append, queue_size=20)
         pub = rospy.Publisher("/rover/mission", String, queue_size=1, latch=True)
         self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0 and truth[0] is not None and
                                  all(s.get_num_connections() > 0 for s in subs[:3])))
@@ -85,6 +92,25 @@ class PanoramaTest(unittest.TestCase):
         goto = ends("GotoLandmark")
         self.assertTrue(track and goto)
         self.assertAlmostEqual(track[0].stamp.to_sec(), goto[0].stamp.to_sec(), delta=0.05)
+
+        # The panorama's image: a new one for each of the eight snapshots
+        # (published at the mirrors' rate: two close together may be one).
+        pano = reps["Panorama"]
+        self.assertTrue(wait_for(lambda: panoramas and panoramas[-1].width == pano["width"], timeout=10),
+                        [(i.width, i.height) for i in panoramas])
+        self.assertGreaterEqual(len(panoramas), 4)
+        img = panoramas[-1]
+        self.assertEqual(img.encoding, "rgb8")
+        self.assertEqual(img.header.frame_id, "rover/odom")
+        self.assertEqual((img.width, img.height), (pano["width"], pano["height"]))
+        self.assertEqual(img.height, 480)
+        self.assertAlmostEqual(img.width, math.radians(135 + 60) * 554.26, delta=10)
+        self.assertEqual(img.step, 3 * img.width)
+        self.assertEqual(len(img.data), img.step * img.height)
+        # Covered (not black) on the horizon's row: the snapshots overlap there.
+        row = img.data[240 * img.step:241 * img.step]
+        black = sum(1 for u in range(img.width) if not any(row[3 * u:3 * u + 3]))
+        self.assertLess(black, 0.02 * img.width, black)
 
 
 if __name__ == "__main__":

@@ -2,10 +2,14 @@
 // behaviour network in one roscpp node. A thin adapter around
 // sstar::mission::Executive: it binds the robot's representations to topics,
 // takes missions on a topic and as an action, mirrors representations and
-// statuses as latched topics, and publishes exceptions, the trace and rviz
-// markers. Every name is relative to the node's namespace.
+// statuses as latched topics, publishes exceptions, the trace and rviz
+// markers, and the occupancy map and the panorama as a nav_msgs/
+// OccupancyGrid and a sensor_msgs/Image. Every name is relative to the
+// node's namespace.
 #include <actionlib/server/simple_action_server.h>
 #include <geometry_msgs/Twist.h>
+#include <nav_msgs/MapMetaData.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <ros/xmlrpc_manager.h>
@@ -32,6 +36,7 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <xmlrpcpp/XmlRpcException.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cctype>
@@ -239,6 +244,7 @@ class ExecutiveNode {
     pnh_.param<std::string>("default_behaviour", o.default_behaviour, "");
     o.targets = readTargets();
     o.landmarks = readLandmarks();
+    o.map = readMap();
     o.trace = trace_file_.is_open() ? &trace_file_ : nullptr;
     o.on_transition = [this](const sstar::TraceRecord& r, uint64_t) {
       if (live_) onTransition(r);
@@ -257,6 +263,17 @@ class ExecutiveNode {
     trace_pub_ = nh_.advertise<sstar_msgs::TraceEvent>("trace", 1000);
     network_state_pub_ = nh_.advertise<sstar_msgs::BehaviourStatusArray>("network_state", 1, true);
     markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("network_markers", 1, true);
+    // The map and the panorama: published from flush() when their
+    // representations changed (a watcher sets the flag in the writer's thread).
+    if (exec_->map()) {
+      map_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+      map_metadata_pub_ = nh_.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
+      map_watcher_ = std::make_shared<DirtyWatcher>(map_dirty_);
+      exec_->map()->addWatcher(map_watcher_);
+    }
+    panorama_pub_ = nh_.advertise<sensor_msgs::Image>("panorama", 1, true);
+    panorama_watcher_ = std::make_shared<DirtyWatcher>(panorama_dirty_);
+    exec_->landmarks().panorama->addWatcher(panorama_watcher_);
 
     bindRobot();
     refreshMirrors();
@@ -315,6 +332,8 @@ class ExecutiveNode {
     if (mast_watcher_) r.mast->removeWatcher(mast_watcher_.get());
     if (task_watcher_) r.task->removeWatcher(task_watcher_.get());
     for (auto& [name, m] : mirrors_) m.rep->removeWatcher(m.watcher.get());
+    if (map_watcher_) exec_->map()->removeWatcher(map_watcher_.get());
+    if (panorama_watcher_) exec_->landmarks().panorama->removeWatcher(panorama_watcher_.get());
     live_ = false;  // what the executive says while it goes is not published
     exec_.reset();
   }
@@ -440,6 +459,51 @@ class ExecutiveNode {
       throw std::runtime_error("~landmarks: " + e.getMessage() + " (docs/executive.md has the format)");
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(std::string("~landmarks: ") + e.what());
+    }
+    return out;
+  }
+
+  /// ~map: {enabled, resolution, width, height, origin_x, origin_y,
+  /// min_travel, min_turn, rate} (docs/executive.md, "The occupancy map"), or
+  /// a bool for `enabled` alone. Map building is on unless told otherwise.
+  robot::MapOptions readMap() {
+    robot::MapOptions out;
+    out.enabled = true;
+    XmlRpc::XmlRpcValue cfg;
+    if (!pnh_.getParam("map", cfg)) return out;
+    try {
+      if (cfg.getType() == XmlRpc::XmlRpcValue::TypeBoolean) {
+        out.enabled = static_cast<bool>(cfg);
+        return out;
+      }
+      if (cfg.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+        throw std::runtime_error("~map: a map {enabled, resolution, width, height, ...} or a bool expected");
+      auto integer = [&](const char* key, int& v) {
+        if (!cfg.hasMember(key)) return;
+        const double d = number(cfg[key]);
+        if (d != std::floor(d) || std::abs(d) > 1e9)
+          throw std::runtime_error(std::string("~map/") + key + " must be a whole number of cells");
+        v = static_cast<int>(d);
+      };
+      auto real = [&](const char* key, double& v) {
+        if (cfg.hasMember(key)) v = number(cfg[key]);
+      };
+      if (cfg.hasMember("enabled")) out.enabled = static_cast<bool>(cfg["enabled"]);
+      real("resolution", out.resolution);
+      integer("width", out.width);
+      integer("height", out.height);
+      real("origin_x", out.origin_x);
+      real("origin_y", out.origin_y);
+      real("min_travel", out.min_travel);
+      real("min_turn", out.min_turn);
+      real("rate", map_rate_);
+      if (!(map_rate_ > 0) || !std::isfinite(map_rate_))
+        throw std::runtime_error("~map/rate must be a positive number of Hz");
+      if (out.enabled) out.validate();
+    } catch (const XmlRpc::XmlRpcException& e) {
+      throw std::runtime_error("~map: " + e.getMessage() + " (docs/executive.md has the format)");
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("~map: ") + e.what());
     }
     return out;
   }
@@ -670,6 +734,7 @@ class ExecutiveNode {
       try {
         auto t = tf_buffer_.lookupTransform(base_frame_, m.header.frame_id, ros::Time(0));
         known = bearings_.emplace(m.header.frame_id, yawOf(t.transform.rotation)).first;
+        recordSonarMount(m, t);
       } catch (const tf2::TransformException& e) {
         ROS_WARN_THROTTLE(5, "no transform %s -> %s yet: bearing taken as 0 (%s)",
                           base_frame_.c_str(), m.header.frame_id.c_str(), e.what());
@@ -685,6 +750,23 @@ class ExecutiveNode {
       }
     }
     exec_->robot().proximity->set(std::move(p), "executive", clock_->now());
+  }
+
+  /// The map's mount of a sonar (mapping.h): where it sits in the base
+  /// frame and half its field of view, from the transform its bearing came from.
+  void recordSonarMount(const sensor_msgs::Range& m, const geometry_msgs::TransformStamped& t) {
+    if (!exec_->map()) return;
+    robot::SonarMount mount;
+    mount.name = m.header.frame_id;
+    mount.x = t.transform.translation.x;
+    mount.y = t.transform.translation.y;
+    const double half = 0.5 * static_cast<double>(m.field_of_view);
+    mount.half_angle = std::isfinite(half) ? std::clamp(half, 0.0, M_PI / 2) : 0.0;
+    try {
+      exec_->map()->write("executive", clock_->now())->setMount(mount);
+    } catch (const std::invalid_argument& e) {
+      ROS_WARN("%s is not mapped: %s", m.header.frame_id.c_str(), e.what());
+    }
   }
 
   void onOdometry(const std::string& name, const nav_msgs::Odometry& m) {
@@ -1113,6 +1195,65 @@ class ExecutiveNode {
       markers_dirty_ = true;
     }
     if (markers_dirty_) publishMarkers();
+    publishMap();
+    publishPanorama();
+  }
+
+  /// The occupancy grid, when it changed, at most ~map/rate times a second
+  /// of ROS time; in the odometry frame (docs/executive.md).
+  void publishMap() {
+    if (!map_pub_ || !map_dirty_->load()) return;
+    const sstar::Time now = clock_->now();
+    const sstar::Duration period = sstar::seconds(1.0 / map_rate_);
+    // (Time that went backwards, a bag looping, publishes at once.)
+    if (map_published_ && now >= last_map_ && now - last_map_ < period) return;
+    map_dirty_->store(false);  // before the read: a write after it marks it again
+    nav_msgs::OccupancyGrid g;
+    {
+      // One read lock: the cells, the geometry and the stamp of one version.
+      auto m = exec_->map()->read();
+      if (!m->grid) return;
+      const sstar::vision::OccupancyGrid& grid = *m->grid;
+      g.info.resolution = static_cast<float>(grid.resolution());
+      g.info.width = static_cast<uint32_t>(grid.width());
+      g.info.height = static_cast<uint32_t>(grid.height());
+      g.info.origin.position.x = grid.originX();
+      g.info.origin.position.y = grid.originY();
+      g.info.origin.orientation.w = 1;
+      g.data = grid.data();
+      g.header.stamp = m->stamp > 0 ? ros::Time(m->stamp) : toRos(now);
+    }
+    g.header.frame_id = odom_frame_;
+    g.info.map_load_time = g.header.stamp;
+    map_pub_.publish(g);
+    map_metadata_pub_.publish(g.info);
+    map_published_ = true;
+    last_map_ = now;
+  }
+
+  /// The panorama's image, when a new one was assembled (rgb8; columns
+  /// along the odometry frame's yaw, docs/executive.md).
+  void publishPanorama() {
+    if (!panorama_dirty_->exchange(false)) return;
+    std::shared_ptr<const robot::Image> image;
+    double stamp = 0;
+    {
+      auto p = exec_->landmarks().panorama->read();
+      image = p->image;
+      stamp = p->stamp;
+    }
+    if (!image || image->data.empty() || image == last_panorama_) return;
+    last_panorama_ = image;  // images are immutable once shared: the same pointer, the same pixels
+    sensor_msgs::Image msg;
+    msg.header.stamp = stamp > 0 ? ros::Time(stamp) : toRos(clock_->now());
+    msg.header.frame_id = odom_frame_;
+    msg.width = image->width;
+    msg.height = image->height;
+    msg.encoding = image->encoding;
+    msg.is_bigendian = 0;
+    msg.step = image->step;
+    msg.data = image->data;
+    panorama_pub_.publish(msg);
   }
 
   void publishMarkers() {
@@ -1189,6 +1330,14 @@ class ExecutiveNode {
   ros::WallTimer start_timer_, poll_timer_, flush_timer_, watchdog_timer_;
   std::vector<ros::Timer> timers_;
   ros::Publisher mission_status_pub_, exceptions_pub_, trace_pub_, network_state_pub_, markers_pub_;
+  ros::Publisher map_pub_, map_metadata_pub_, panorama_pub_;
+  std::shared_ptr<std::atomic<bool>> map_dirty_ = std::make_shared<std::atomic<bool>>(true);
+  std::shared_ptr<std::atomic<bool>> panorama_dirty_ = std::make_shared<std::atomic<bool>>(true);
+  std::shared_ptr<sstar::Watcher> map_watcher_, panorama_watcher_;
+  double map_rate_ = 1.0;  ///< Hz of ROS time, at most
+  bool map_published_ = false;
+  sstar::Time last_map_{0};
+  std::shared_ptr<const robot::Image> last_panorama_;
 
   static bool isStale(const sstar::mission::SensorWatchdog& w, const std::string& name) {
     for (const auto& n : w.staleSensors()) {
