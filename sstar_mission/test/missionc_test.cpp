@@ -121,8 +121,13 @@ Result missionc(const std::vector<std::string>& args, const std::string& stdin_p
 std::string mission(const std::string& name) { return kMissions + "/" + name; }
 
 /// The catalog options for a thesis mission: figure 9 has its own.
+/// Missions written for the executive's robot rather than printed in the
+/// thesis: they use behaviours the thesis's manifest does not have.
+const std::set<std::string> kRobotOnly = {"bump_and_turn_fig8"};
+
 std::vector<std::string> catalogFor(const std::string& file) {
   const std::string stem = fs::path(file).stem().string();
+  if (kRobotOnly.count(stem)) return {"--robot"};
   const std::string base = stem == "figure9" ? "figure9" : "thesis";
   return {"--manifest", mission(base + ".manifest.yaml"), "--symbols",
           mission(base + ".symbols.yaml")};
@@ -203,6 +208,12 @@ TEST(Missionc, ThesisMissionsCheck) {
     Result r = missionc(with(with({"check"}, catalogFor(f)), {f}));
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(r.err.find(": error: "), std::string::npos) << r.err;
+    // And with the executive's own catalog, which the rostests run them
+    // with (figure 9's behaviours B1... are the thesis's placeholders).
+    if (fs::path(f).stem() == "figure9") continue;
+    r = missionc({"check", "--robot", f});
+    EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err.find(": error: "), std::string::npos) << r.err;
   }
 }
