@@ -3,7 +3,8 @@
      (and executive). Records tf, odometry, ground truth, joint states, sonar,
      bumpers, the locomotor and mast topics, the world markers, the stereo
      images at a reduced rate (throttled copies), and the executive's
-     representation, status, exception, trace and network-marker topics. -->
+     representation, status, exception, trace and network-marker topics, the
+     occupancy map and the panorama. -->
 <launch>
   <arg name="bag" default="$(env HOME)/sstar_run.bag"/>
   <arg name="rover" default="rover"/>
@@ -26,5 +27,6 @@
               /$(arg rover)/stereo/left/image_throttled /$(arg rover)/stereo/right/image_throttled
               /$(arg rover)/mission /$(arg rover)/mission_status /$(arg rover)/exceptions
               /$(arg rover)/trace /$(arg rover)/network_state /$(arg rover)/network_markers
+              /$(arg rover)/map /$(arg rover)/map_metadata /$(arg rover)/panorama
               -e '/$(arg rover)/sonar/.*|/$(arg rover)/representations/.*|/$(arg rover)/status/.*'"/>
 </launch>

@@ -28,6 +28,7 @@
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
 #include "sstar_mission/landmarks.h"
+#include "sstar_mission/mapping.h"
 #include "sstar_mission/robot.h"
 #include "sstar_mission/targets.h"
 #include "sstar_mission/source.h"
@@ -313,10 +314,12 @@ int run(const Options& o) {
     sstar::robot::registerRobotBehaviours(registry);
     sstar::robot::registerTargetBehaviours(registry);
     sstar::robot::registerLandmarkBehaviours(registry);
+    sstar::robot::registerMapBehaviours(registry);
     catalog = Catalog::fromRegistry(registry);
     sstar::robot::addRobotToCatalog(catalog);
     sstar::robot::addTargetsToCatalog(catalog, sstar::robot::targetFieldTargets());
     sstar::robot::addLandmarksToCatalog(catalog, sstar::robot::targetFieldLandmarks());
+    sstar::robot::addMapToCatalog(catalog);  // the node builds the map by default
     catalog.default_behaviour = "Wander";
   }
   bool catalog_ok = true;
