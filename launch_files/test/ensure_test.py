@@ -26,7 +26,7 @@ from nav_msgs.msg import Odometry
 from sstar_msgs.msg import (BehaviourStatus, BumperState, ExceptionRecord, MissionStatus,
                             TraceEvent)
 from std_msgs.msg import String
-from wait_util import wait_for
+from wait_util import mission_end, wait_for
 
 
 class EnsureTest(unittest.TestCase):
@@ -58,12 +58,8 @@ class EnsureTest(unittest.TestCase):
                                  all(s.get_num_connections() > 0 for s in subs)))
         with open(rospy.get_param("~mission_file")) as f:
             pub.publish(String(f.read()))
-        ended = (MissionStatus.SUCCEEDED, MissionStatus.FAILED, MissionStatus.ABORTED,
-                 MissionStatus.REJECTED)
-        done = lambda: any(s.state in ended for s in statuses)
-        self.assertTrue(wait_for(done, timeout=rospy.get_param("~timeout", 300.0)),
-                        "the mission did not end")
-        final = [s for s in statuses if s.state in ended][0]
+        final = mission_end(statuses, timeout=rospy.get_param("~timeout", 300.0))
+        self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
 
         def changes(instance, to_state):

@@ -22,7 +22,7 @@ import tf2_ros
 from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry
 from sstar_msgs.msg import MissionStatus, RepresentationState
 from std_msgs.msg import String
-from wait_util import wait_for
+from wait_util import mission_end, wait_for
 
 OCCUPIED, FREE = 65, 35  # nav_msgs/OccupancyGrid values (0..100), as map_server reads them
 WEST_WALL_FACE = -8.0 + 0.075
@@ -47,11 +47,8 @@ class MapTest(unittest.TestCase):
         # Latched: one all-unknown (or nearly) map is there before the mission.
         self.assertTrue(wait_for(lambda: maps and metas, timeout=30), "no map")
         pub.publish(String(rospy.get_param("~mission")))
-        ended = (MissionStatus.SUCCEEDED, MissionStatus.FAILED, MissionStatus.ABORTED,
-                 MissionStatus.REJECTED)
-        self.assertTrue(wait_for(lambda: any(s.state in ended for s in statuses), timeout=120),
-                        "the mission did not end")
-        final = [s for s in statuses if s.state in ended][0]
+        final = mission_end(statuses, timeout=120)
+        self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
         # The last readings: published within a second of simulated time
         # (standing still, nothing new is folded in and the map stays).

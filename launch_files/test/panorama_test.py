@@ -27,7 +27,7 @@ from sensor_msgs.msg import Image
 from sstar_msgs.msg import (BehaviourStatus, ExceptionRecord, MissionStatus, RepresentationState,
                             TraceEvent)
 from std_msgs.msg import String
-from wait_util import wait_for
+from wait_util import mission_end, wait_for
 
 
 def fields(rep):
@@ -63,10 +63,8 @@ class PanoramaTest(unittest.TestCase):
                                  all(s.get_num_connections() > 0 for s in subs[:3])))
         with open(rospy.get_param("~mission_file")) as f:
             pub.publish(String(f.read()))
-        ended = (MissionStatus.SUCCEEDED, MissionStatus.FAILED, MissionStatus.ABORTED, MissionStatus.REJECTED)
-        self.assertTrue(wait_for(lambda: any(s.state in ended for s in statuses), timeout=400),
-                        "the mission did not end")
-        final = [s for s in statuses if s.state in ended][0]
+        final = mission_end(statuses, timeout=400)
+        self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
         rospy.sleep(0.5)  # the last mirrors
         self.assertEqual([(e.kind, e.source, e.what) for e in exceptions], [])

@@ -21,7 +21,7 @@ import rostest
 from nav_msgs.msg import Odometry
 from sstar_msgs.msg import BehaviourStatus, MissionStatus, TraceEvent
 from std_msgs.msg import String
-from wait_util import wait_for
+from wait_util import mission_end, wait_for
 
 
 class TrackingTest(unittest.TestCase):
@@ -54,11 +54,8 @@ class TrackingTest(unittest.TestCase):
                                  status_sub.get_num_connections() > 0))
         with open(rospy.get_param("~mission_file")) as f:
             pub.publish(String(f.read()))
-        ended = (MissionStatus.SUCCEEDED, MissionStatus.FAILED, MissionStatus.ABORTED,
-                 MissionStatus.REJECTED)
-        done = lambda: any(s.state in ended for s in statuses)
-        self.assertTrue(wait_for(done, timeout=timeout), "the mission did not end")
-        final = [s for s in statuses if s.state in ended][0]
+        final = mission_end(statuses, timeout=timeout)
+        self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
 
         # The targets, in order, each reached.
