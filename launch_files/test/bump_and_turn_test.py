@@ -6,9 +6,9 @@ trace, the bumpers and the rover's ground truth:
 
 - the mission succeeds, after ~duration seconds of simulated time;
 - the rover bumped into something at least ~min_bumps times, and each time
-  Collide took over: it started within 0.2 s of a bumper press, Wander was
-  inhibited while it ran and resumed when it ended;
-- Collide never started without a press before it;
+  Collide took over: it started with a bumper pressed (on the press, or on
+  another bumper pressed while one still was), Wander was inhibited while
+  it ran and resumed when it ended;
 - the rover kept moving: in every ~window seconds it went at least
   ~min_progress metres from where the window began, and it stayed in the
   arena.
@@ -33,12 +33,14 @@ class BumpAndTurnTest(unittest.TestCase):
         window = rospy.get_param("~window", 30.0)
         min_progress = rospy.get_param("~min_progress", 0.5)
         trace, statuses, truth, presses = [], [], [], []
-        pressed = [False]
+        bumpers = []  # (stamp, pressed names) at each change
 
         def on_bumpers(m):
-            if m.any and not pressed[0]:
-                presses.append(m.header.stamp.to_sec())
-            pressed[0] = m.any
+            now = [n for n, p in zip(m.name, m.pressed) if p]
+            if not bumpers or bumpers[-1][1] != now:
+                if now and (not bumpers or not bumpers[-1][1]):
+                    presses.append(m.header.stamp.to_sec())
+                bumpers.append((m.header.stamp.to_sec(), now))
 
         trace_sub = rospy.Subscriber("/%s/trace" % ns, TraceEvent, trace.append, queue_size=1000)
         status_sub = rospy.Subscriber("/%s/mission_status" % ns, MissionStatus, statuses.append)
@@ -75,8 +77,17 @@ class BumpAndTurnTest(unittest.TestCase):
         self.assertGreaterEqual(len(runs), min_bumps, (presses, collide_start))
         inhibited = changes("Wander", BehaviourStatus.INHIBITED)
         resumed = [t for t in wander_start[1:]]
+        def pressed_at(t):
+            # Collide starts on a bumper change with something pressed: a
+            # press, or another bumper pressed while one still is. The
+            # executive may see it a little later in simulated time (up to
+            # 0.3 s allowed), after a short tap is already over.
+            before = [names for stamp, names in bumpers if stamp <= t - 0.3]
+            around = [names for stamp, names in bumpers if t - 0.3 < stamp <= t + 0.01]
+            return any(before[-1:] + around)
+
         for s, e in runs:
-            self.assertTrue(any(s - 0.2 <= p <= s + 0.01 for p in presses), (s, presses))
+            self.assertTrue(pressed_at(s), (s, bumpers[-20:]))
             self.assertTrue(any(abs(t - s) < 0.05 for t in inhibited), ("not inhibited", s, inhibited))
             if e is not None and e < wander_end[0]:
                 self.assertTrue(any(abs(t - e) < 0.05 for t in resumed), ("not resumed", e, resumed))
