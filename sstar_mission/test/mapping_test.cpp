@@ -334,13 +334,14 @@ TEST(MapExecutive, OffByDefault) {
   EXPECT_EQ(exec.network().representation(kMap), nullptr);
   EXPECT_EQ(exec.network().instance("executive/BuildMap"), nullptr);
   EXPECT_EQ(exec.catalog().findRepresentation(kMap), nullptr);
-  // A mission naming BuildMap does not run: the robot has no Map. (It is
-  // not rejected at compile time: the plan's check of the representations
-  // covers those bound by argument, not a manifest's defaults, so the
-  // network build fails instead and the mission ends aborted.)
+  // A mission naming BuildMap is rejected, saying why, before anything
+  // changes: the robot has no Map.
   const mission::MissionReport r = exec.submit("m", "start build map() end");
-  EXPECT_NE(r.state, mission::MissionState::Running);
-  EXPECT_NE(r.message.find("Map"), std::string::npos) << r.message;
+  EXPECT_EQ(r.state, mission::MissionState::Rejected);
+  EXPECT_NE(r.diagnostics_text.find("'BuildMap' needs representation 'Map', which this robot "
+                                    "does not have"),
+            std::string::npos)
+      << r.diagnostics_text;
 }
 
 TEST(MapExecutive, EnabledTheMapIsBuiltBySupportingBehaviourInGroupZero) {

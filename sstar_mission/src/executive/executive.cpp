@@ -242,6 +242,28 @@ MissionReport Executive::submit(const std::string& name, const std::string& text
       return rejected(name, source, diags);
     }
   }
+  // And those its behaviours bind by default (an argument may override a
+  // slot's default): `build map()` on an executive that builds no map.
+  for (const auto& pi : plan.instances) {
+    const BehaviourManifest* m = catalog_.findBehaviour(pi.behaviour);
+    if (m == nullptr) continue;  // the pseudo-behaviours
+    auto bound = [&](const std::string& slot) {
+      for (size_t k = 0; k < m->params.size() && k < pi.arguments.size(); ++k) {
+        if (m->params[k].slot == slot && pi.arguments[k]) return true;
+      }
+      return false;
+    };
+    for (const auto* slots : {&m->inputs, &m->outputs}) {
+      for (const SlotSpec& slot : *slots) {
+        if (slot.default_rep.empty() || net_->representation(slot.default_rep) || bound(slot.name))
+          continue;
+        diags.error(pi.node == ir::kNoNode ? Span{} : compiled.graph.node(pi.node).span,
+                    "'" + m->name + "' needs representation '" + slot.default_rep +
+                        "', which this robot does not have");
+        return rejected(name, source, diags);
+      }
+    }
+  }
   // The executive's own instances keep their ids (a mission's ids are
   // only ever taken by the mission it replaces, whose group goes first).
   for (const auto& pi : plan.instances) {
