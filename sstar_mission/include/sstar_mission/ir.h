@@ -226,6 +226,29 @@ struct Node {
 
 class Graph;
 
+/// What Graph::assignIds needs of each node (its parent, its name as a path
+/// segment, a group's Start and End), noted as the nodes are made. Naming
+/// reads it instead of the nodes: the elaborator notes each node while it is
+/// still in cache, which spares a big graph one more pass over its nodes
+/// (they are most of the bytes an elaboration moves).
+class IdGather {
+ public:
+  IdGather();
+  ~IdGather();
+  IdGather(IdGather&&) noexcept;
+  IdGather& operator=(IdGather&&) noexcept;
+  /// Room for this many nodes.
+  void reserve(size_t nodes);
+  /// Notes `n` once its kind, name, parent and (a group's) begin and finish
+  /// are final: every node of the graph once, in index order.
+  void add(const Node& n);
+
+ private:
+  friend class Graph;
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 /// The edges (indices into Graph::edges()) that leave or enter one node, in
 /// the order they were linked. A view: it walks lists threaded through the
 /// graph, so a node holds no vector of its own.
@@ -307,9 +330,11 @@ class Graph {
   NodeId end = kNoNode;
   std::string source_name;  ///< the mission file
 
-  /// Fills every node's id from the structure (called by the elaborator),
-  /// in the graph's text.
+  /// Fills every node's id from the structure, in the graph's text.
   void assignIds();
+  /// The same from what `gathered` noted of every node (the elaborator's
+  /// way, see IdGather).
+  void assignIds(IdGather gathered);
   /// Approximate heap bytes held by the graph (for --stats and benchmarks);
   /// what nodes share (arguments, ensure clauses) counts once.
   size_t memoryBytes() const;

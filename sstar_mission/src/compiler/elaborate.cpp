@@ -329,15 +329,18 @@ class Elaborator {
     ir::Graph& g = graph_;
     g.source_name = diags_.source().name();
     g.reserve(total, total + total / 2);
+    ids_.reserve(total);
     g.start = newNode(ir::NodeKind::Start, "", m.start_kw, ir::kNoNode).index;
+    ids_.add(g.node(g.start));
     g.end = newNode(ir::NodeKind::End, "", m.end_kw, ir::kNoNode).index;
+    ids_.add(g.node(g.end));
     if (!lowerSequence(stage, ir::kNoNode, g.start, g.end) && !stage.empty() &&
         warned_stuck_.empty()) {
       diags_.warning(stage.back()->span, "the mission never ends by itself: this last step "
                                          "does not end (a continuous behaviour that nothing "
                                          "stops)");
     }
-    g.assignIds();
+    g.assignIds(std::move(ids_));
     checkProhibitions();
     g_ = nullptr;
     if (diags_.hasErrors()) return ir::Graph{};
@@ -1109,7 +1112,8 @@ class Elaborator {
 
   // --- pass 2: the graph ---------------------------------------------------------
   /// A node made in place in the graph; a member of `parent` when `member`.
-  /// `name` is a view of the graph's text (or "").
+  /// `name` is a view of the graph's text (or ""). Whoever makes it notes it
+  /// in ids_ once its structure is final (a group's after its Start and End).
   ir::Node& newNode(ir::NodeKind kind, std::string_view name, Span span, ir::NodeId parent,
                     bool member = true) {
     ir::Node& n = g_->emplace();
@@ -1145,6 +1149,9 @@ class Elaborator {
     g.begin = b;
     g.finish = f;
     g.members.reserve(members);
+    ids_.add(g);
+    ids_.add(g_->node(b));
+    ids_.add(g_->node(f));
     return gnode;
   }
 
@@ -1357,6 +1364,7 @@ class Elaborator {
     node.termination = k.manifest->termination;
     node.duration_estimate = k.duration_estimate;
     node.ensure = ensure;
+    ids_.add(node);
     if (k.prohibited) candidates_.push_back(n);
     return n;
   }
@@ -1464,6 +1472,8 @@ class Elaborator {
   std::unordered_map<const sstar::BehaviourManifest*, std::unique_ptr<Known>> known_;
   /// The graph; pass 1 keeps the calls' arguments in it.
   ir::Graph graph_;
+  /// What naming needs of the nodes made so far (pass 2).
+  ir::IdGather ids_;
   std::vector<ir::NodeId> whiles_;
   std::vector<ir::NodeId> whiles_end_;  ///< by while: the last node of its subtree
   /// The behaviour nodes of manifests some ensure clause prohibits

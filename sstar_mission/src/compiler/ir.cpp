@@ -1093,37 +1093,70 @@ class NamedSets {
 
 }  // namespace
 
+/// What naming needs of the nodes, in small arrays (a node is well over a
+/// hundred bytes; these are a few), so that the passes of assignIds stay in
+/// cache.
+struct IdGather::State {
+  std::vector<NodeId> parent;
+  std::vector<Segment> seg;
+  std::vector<std::pair<NodeId, NodeId>> claims;  // (group, its begin or finish)
+  TextChunks made;  // segments that are not a node's name, until the ids are made
+};
+
+IdGather::IdGather() : state_(std::make_unique<State>()) {}
+IdGather::~IdGather() = default;
+IdGather::IdGather(IdGather&&) noexcept = default;
+IdGather& IdGather::operator=(IdGather&&) noexcept = default;
+
+void IdGather::reserve(size_t nodes) {
+  state_->parent.reserve(nodes);
+  state_->seg.reserve(nodes);
+}
+
+void IdGather::add(const Node& nd) {
+  State& s = *state_;
+  const auto i = static_cast<NodeId>(s.parent.size());
+  if (nd.index != i) throw std::logic_error("ir::IdGather: nodes out of order");
+  static const Segment kStart = segment("start"), kEnd = segment("end");
+  s.parent.push_back(nd.parent);
+  if (nd.kind == NodeKind::Start) {
+    s.seg.push_back(kStart);
+  } else if (nd.kind == NodeKind::End) {
+    s.seg.push_back(kEnd);
+  } else if (validSegment(nd.name)) {
+    s.seg.push_back(segment(nd.name));
+  } else {
+    s.seg.push_back(segment(s.made.copy(sanitiseSegment(nd.name))));
+  }
+  if (isGroup(nd)) {
+    s.claims.emplace_back(i, nd.begin);
+    s.claims.emplace_back(i, nd.finish);
+  }
+}
+
 void Graph::assignIds() {
+  IdGather gathered;
+  gathered.reserve(nodes_.size());
+  for (const Node& nd : nodes_) gathered.add(nd);
+  assignIds(std::move(gathered));
+}
+
+void Graph::assignIds(IdGather gathered) {
   const NodeId n = static_cast<NodeId>(nodes_.size());
-  // One pass over the nodes gathers what naming needs into small arrays (a
-  // node is 200 bytes; these are a few), so the later passes stay in cache.
+  IdGather::State& s = *gathered.state_;
+  if (s.parent.size() != n) throw std::logic_error("ir::Graph::assignIds: nodes not gathered");
   std::vector<NodeId> owner(n, kNoNode);  // group whose begin/finish it is
   std::vector<uint8_t> pseudo(n, 0);
-  std::vector<NodeId> key(n);  // the parent, or n at the top level
-  std::vector<Segment> seg(n);
-  TextChunks made;  // segments that are not a node's name, until the ids are made
-  std::vector<std::pair<NodeId, NodeId>> claims;  // (group, its begin or finish)
+  // The parent, or n at the top level (in place of the parents).
+  std::vector<NodeId>& key = s.parent;
+  for (NodeId i = 0; i < n; ++i) {
+    if (key[i] >= i) key[i] = n;
+  }
+  std::vector<Segment>& seg = s.seg;
+  TextChunks& made = s.made;
+  const std::vector<std::pair<NodeId, NodeId>>& claims = s.claims;
   if (start < n) pseudo[start] = 1;
   if (end < n) pseudo[end] = 1;
-  static const Segment kStart = segment("start"), kEnd = segment("end");
-  for (NodeId i = 0; i < n; ++i) {
-    const Node& nd = nodes_[i];
-    if (i + 24 < n) __builtin_prefetch(&nodes_[i + 24]);
-    key[i] = nd.parent < i ? nd.parent : n;
-    if (nd.kind == NodeKind::Start) {
-      seg[i] = kStart;
-    } else if (nd.kind == NodeKind::End) {
-      seg[i] = kEnd;
-    } else if (validSegment(nd.name)) {
-      seg[i] = segment(nd.name);
-    } else {
-      seg[i] = segment(made.copy(sanitiseSegment(nd.name)));
-    }
-    if (isGroup(nd)) {
-      claims.emplace_back(i, nd.begin);
-      claims.emplace_back(i, nd.finish);
-    }
-  }
   // Pseudo-nodes named after their owner: the mission's, and each group's
   // (the first group, by index, that names it).
   for (const auto& [g, p] : claims) {
