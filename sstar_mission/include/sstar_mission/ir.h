@@ -184,6 +184,51 @@ class ArgumentList {
   bool owned_ = false;  ///< data_ is in a Block (else a view)
 };
 
+/// The direct members of a group, in order: a vector of node ids in one
+/// word. A graph has a node per occurrence and most are behaviours, which
+/// have none: a std::vector would be three words in each of them, this is a
+/// null pointer; a group's ids are in one block with their count in front.
+class NodeList {
+ public:
+  NodeList() = default;
+  NodeList(std::initializer_list<NodeId> ids);
+  NodeList(const NodeList& o);
+  NodeList& operator=(const NodeList& o);
+  NodeList(NodeList&& o) noexcept : block_(o.block_) { o.block_ = nullptr; }
+  NodeList& operator=(NodeList&& o) noexcept;
+  ~NodeList();
+
+  size_t size() const { return block_ ? block_->size : 0; }
+  bool empty() const { return size() == 0; }
+  const NodeId* begin() const { return block_ ? block_->ids() : nullptr; }
+  const NodeId* end() const { return begin() + size(); }
+  NodeId operator[](size_t i) const { return begin()[i]; }
+  NodeId front() const { return begin()[0]; }
+  NodeId back() const { return begin()[size() - 1]; }
+  void push_back(NodeId id) {
+    if (block_ == nullptr || block_->size == block_->capacity) grow(size() + 1);
+    block_->ids()[block_->size++] = id;
+  }
+  /// Room for `n` ids in all.
+  void reserve(size_t n) {
+    if (n > (block_ ? block_->capacity : 0)) resize(n);
+  }
+  /// Heap bytes it holds.
+  size_t heapBytes() const { return block_ ? sizeof(Block) + block_->capacity * sizeof(NodeId) : 0; }
+  friend bool operator==(const NodeList& a, const NodeList& b);
+  friend bool operator!=(const NodeList& a, const NodeList& b) { return !(a == b); }
+
+ private:
+  struct Block {
+    uint32_t size, capacity;
+    NodeId* ids() { return reinterpret_cast<NodeId*>(this + 1); }
+    const NodeId* ids() const { return reinterpret_cast<const NodeId*>(this + 1); }
+  };
+  void grow(size_t want);      ///< at least `want`, doubling
+  void resize(size_t capacity);  ///< exactly `capacity` (at least size())
+  Block* block_ = nullptr;
+};
+
 /// A While's ensure clause (5.1.6). Every inlined copy of one while block
 /// shares it, like the arguments of a call.
 struct EnsureClause {
@@ -212,7 +257,7 @@ struct Node {
   std::string_view name;  ///< Behaviour: manifest name; Phase/While: the name ("" = anonymous group)
   std::string_view written;  ///< Behaviour: the name as written ("raise mast")
   /// Phase and While: direct members, in order (ensure behaviours last).
-  std::vector<NodeId> members;
+  NodeList members;
 
   // Behaviour.
   ArgumentList arguments;

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 #include <stdexcept>
@@ -1235,6 +1236,54 @@ void Graph::assignIds(IdGather gathered) {
   }
 }
 
+NodeList::NodeList(std::initializer_list<NodeId> ids) {
+  reserve(ids.size());
+  for (NodeId id : ids) push_back(id);
+}
+
+NodeList::NodeList(const NodeList& o) {
+  if (o.empty()) return;
+  resize(o.size());
+  std::memcpy(block_->ids(), o.begin(), o.size() * sizeof(NodeId));
+  block_->size = o.block_->size;
+}
+
+NodeList& NodeList::operator=(const NodeList& o) {
+  if (this != &o) *this = NodeList(o);
+  return *this;
+}
+
+NodeList& NodeList::operator=(NodeList&& o) noexcept {
+  if (this != &o) {
+    std::free(block_);
+    block_ = o.block_;
+    o.block_ = nullptr;
+  }
+  return *this;
+}
+
+NodeList::~NodeList() { std::free(block_); }
+
+void NodeList::grow(size_t want) {
+  const size_t have = block_ ? block_->capacity : 0;
+  resize(std::max({want, 2 * have, size_t{4}}));
+}
+
+void NodeList::resize(size_t capacity) {
+  if (capacity > 0xffffffffu) throw std::length_error("ir::NodeList: too many members");
+  const uint32_t size = block_ ? block_->size : 0;
+  // Ids are trivially copyable: realloc moves them with the block.
+  void* p = std::realloc(block_, sizeof(Block) + capacity * sizeof(NodeId));
+  if (p == nullptr) throw std::bad_alloc();
+  block_ = static_cast<Block*>(p);
+  block_->size = size;
+  block_->capacity = static_cast<uint32_t>(capacity);
+}
+
+bool operator==(const NodeList& a, const NodeList& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end());
+}
+
 /// An owned list's arguments, behind their reference count.
 struct ArgumentList::Block {
   mutable std::atomic<size_t> refs{1};
@@ -1314,7 +1363,7 @@ size_t Graph::memoryBytes() const {
   // A block the nodes share is divided among its owners, so that the sum
   // counts it once (when this graph holds every reference to it).
   for (const Node& n : nodes_) {
-    b += vectorHeap(n.members) + n.arguments.ownedHeapBytes() + clauseHeap(n.ensure_clause);
+    b += n.members.heapBytes() + n.arguments.ownedHeapBytes() + clauseHeap(n.ensure_clause);
   }
   return b;
 }
