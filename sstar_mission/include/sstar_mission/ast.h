@@ -101,15 +101,27 @@ struct Number {
 };
 
 /// One argument of a behaviour call; an empty slot keeps the default (5.1.5).
+///
+/// Only the member of the argument's kind may be read: a number and a name
+/// share storage (an argument is 80 bytes, not 104; most calls of a big
+/// mission have one). A new argument reads as empty through both: the
+/// constructor value-initialises the number, the larger, which zeroes all
+/// of the union's bytes.
 struct Arg {
   enum class Kind : uint8_t { Empty, Number, Name };
   Kind kind = Kind::Empty;
   Span span;
-  Number number;  ///< Kind::Number
-  Name name;      ///< Kind::Name: a representation, a symbol, or Rep.field
+  union {
+    Number number;  ///< Kind::Number
+    Name name;      ///< Kind::Name: a representation, a symbol, or Rep.field
+  };
   std::string_view field;  ///< Kind::Name: after a '.', e.g. "min_range" in Proximity.min_range
   Span field_span;
+  Arg() : number() {}
 };
+static_assert(sizeof(Arg) == 80, "a number and a name share storage");
+static_assert(std::is_trivially_destructible_v<Arg> && std::is_trivially_copyable_v<Arg>,
+              "kept in the arena");
 
 struct Call {
   Name name;
