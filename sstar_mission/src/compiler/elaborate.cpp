@@ -198,12 +198,17 @@ class ViewMap {
 /// A call resolved once; every inlined copy of it shares what is here (a
 /// million calls are a million of these: kept small).
 struct ResolvedCall {
+  static constexpr uint32_t kAsNamed = 0xffffffffu;
   const Known* known = nullptr;          ///< null if the call has errors
   const ir::Argument* arguments = nullptr;  ///< one per parameter, in the graph
-  std::string_view written;              ///< the name as written, in the graph's text
+  /// The name as written: the manifest name (most calls), or another text
+  /// kept in Elaborator::written_, by index (a view would be 16 bytes more
+  /// in every call; see Elaborator::writtenName).
+  uint32_t written = kAsNamed;
   bool done = false;                     ///< resolved (once, even if it failed)
   const sstar::BehaviourManifest* manifest() const { return known ? known->manifest : nullptr; }
 };
+static_assert(sizeof(ResolvedCall) == 24, "one per call of the mission");
 
 struct ResolvedEnsure {
   ir::EnsureClause clause;
@@ -662,6 +667,11 @@ class Elaborator {
     return out.empty() ? "nothing" : out;
   }
 
+  /// The name a resolved call was written with, in the graph's text.
+  std::string_view writtenName(const ResolvedCall& r) const {
+    return r.written == ResolvedCall::kAsNamed ? r.known->name : written_[r.written];
+  }
+
   const ResolvedCall& resolveCall(const ast::Call& c) {
     ResolvedCall& r = calls_.at(c.index);
     if (r.done) return r;
@@ -709,10 +719,10 @@ class Elaborator {
     if (ok) {
       r.known = kn;
       r.arguments = args;
-      if (c.name.words.size() == 1) {
-        r.written = c.name.words.front() == kn->name ? kn->name : graph_.keep(c.name.words.front());
-      } else {
-        r.written = graph_.keep(c.name.text());  // the words joined
+      if (c.name.words.size() != 1 || c.name.words.front() != kn->name) {
+        r.written = static_cast<uint32_t>(written_.size());
+        written_.push_back(c.name.words.size() == 1 ? graph_.keep(c.name.words.front())
+                                                    : graph_.keep(c.name.text()));  // the words joined
       }
     }
     return r;
@@ -1359,7 +1369,7 @@ class Elaborator {
     const Known& k = *r.known;
     ir::Node& node = newNode(ir::NodeKind::Behaviour, k.name, c.span, parent);
     const ir::NodeId n = node.index;
-    node.written = r.written;
+    node.written = writtenName(r);
     node.arguments = ir::ArgumentList::view(r.arguments, k.params.size());
     node.termination = k.manifest->termination;
     node.duration_estimate = k.duration_estimate;
@@ -1464,6 +1474,7 @@ class Elaborator {
   std::vector<Def*> def_of_ast_;   // by PhaseDef/WhileDef::index
   std::vector<const Def*> defining_;
   std::vector<ResolvedCall> calls_;                       // by Call::index
+  std::vector<std::string_view> written_;  ///< names written unlike the manifest's (ResolvedCall)
   std::vector<std::unique_ptr<ResolvedEnsure>> ensures_;  // by WhileDef::index
   size_t resolved_calls_ = 0;
   /// One-word behaviour names found in the catalog (views of the source).
