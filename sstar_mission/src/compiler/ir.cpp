@@ -875,31 +875,31 @@ const Node* Graph::find(const std::string& id) const {
 
 namespace {
 
-/// A segment as a view (of the node's name, or of a made-up name), with its
-/// hash and first bytes, so that siblings are compared without touching
-/// their nodes again (most names fit in the prefix).
+/// A segment as a view (of the node's name, or of a made-up name) with its
+/// hash, so that siblings are compared without touching their nodes again
+/// (names of different hash or length are told apart without their text).
+/// Naming keeps one per node, and more in its tables: 16 bytes, not the 32
+/// of a string_view and a 64-bit hash.
 struct Segment {
-  std::string_view text;
-  uint64_t hash = 0;
-  uint64_t prefix = 0;  ///< the first 8 bytes, zero-padded
+  const char* data = nullptr;
+  uint32_t size = 0;
+  uint32_t hash = 0;
+  std::string_view text() const { return {data, size}; }
 };
 
-uint64_t hashText(std::string_view s) {
+uint32_t hashText(std::string_view s) {
   uint64_t h = 1469598103934665603ull;  // FNV-1a
   for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  h ^= h >> 32;  // the low bits pick a slot
-  return h;
+  return static_cast<uint32_t>(h ^ (h >> 32));  // the low bits pick a slot
 }
 
 Segment segment(std::string_view s) {
-  Segment g{s, hashText(s), 0};
-  std::memcpy(&g.prefix, s.data(), std::min<size_t>(8, s.size()));
-  return g;
+  return Segment{s.data(), static_cast<uint32_t>(s.size()), hashText(s)};
 }
 
 bool operator==(const Segment& a, const Segment& b) {
-  if (a.hash != b.hash || a.prefix != b.prefix || a.text.size() != b.text.size()) return false;
-  return a.text.size() <= 8 || a.text.substr(8) == b.text.substr(8);
+  return a.hash == b.hash && a.size == b.size &&
+         (a.data == b.data || std::memcmp(a.data, b.data, a.size) == 0);
 }
 
 bool validSegment(std::string_view name) {
@@ -1025,9 +1025,9 @@ void nameSiblings(const uint32_t* kids, size_t m, std::vector<Segment>& seg,
   std::string s, t;
   for (size_t a : later) {
     if (count[a] > 1) {
-      numbered(s, at(a).text, ++seen[at(a)]);
+      numbered(s, at(a).text(), ++seen[at(a)]);
     } else {
-      s.assign(at(a).text);
+      s.assign(at(a).text());
     }
     if (taken.contains(segment(s))) {
       for (size_t j = 1;; ++j) {
@@ -1221,7 +1221,7 @@ void Graph::assignIds(IdGather gathered) {
     if (i + 24 < n) __builtin_prefetch(&nodes_[i + 24], 1);
     if (pseudo[i]) continue;
     Node& nd = nodes_[i];
-    const std::string_view own = seg[i].text;
+    const std::string_view own = seg[i].text();
     if (key[i] != n) {
       nd.id = join(nodes_[key[i]].id, own);
     } else {
