@@ -1,9 +1,11 @@
 #include "sstar_mission/ir.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <new>
@@ -1102,6 +1104,27 @@ struct IdGather::State {
   std::vector<Segment> seg;
   std::vector<std::pair<NodeId, NodeId>> claims;  // (group, its begin or finish)
   TextChunks made;  // segments that are not a node's name, until the ids are made
+  /// The segments of the names seen last, by where the name's text is: the
+  /// behaviours of one manifest share one view of its name, so most nodes
+  /// find theirs here instead of checking and hashing the name again.
+  struct Recent {
+    const char* data = nullptr;
+    size_t size = 0;
+    bool used = false;
+    Segment seg;
+  };
+  std::array<Recent, 16> recent;
+  /// The segment of a node's name (a made-up one if the name is not valid).
+  Segment named(std::string_view name) {
+    Recent& r = recent[((reinterpret_cast<uintptr_t>(name.data()) >> 3) ^ name.size()) %
+                       recent.size()];
+    if (r.used && r.data == name.data() && r.size == name.size()) return r.seg;
+    r.data = name.data();
+    r.size = name.size();
+    r.used = true;
+    r.seg = validSegment(name) ? segment(name) : segment(made.copy(sanitiseSegment(name)));
+    return r.seg;
+  }
 };
 
 IdGather::IdGather() : state_(std::make_unique<State>()) {}
@@ -1124,10 +1147,8 @@ void IdGather::add(const Node& nd) {
     s.seg.push_back(kStart);
   } else if (nd.kind == NodeKind::End) {
     s.seg.push_back(kEnd);
-  } else if (validSegment(nd.name)) {
-    s.seg.push_back(segment(nd.name));
   } else {
-    s.seg.push_back(segment(s.made.copy(sanitiseSegment(nd.name))));
+    s.seg.push_back(s.named(nd.name));
   }
   if (isGroup(nd)) {
     s.claims.emplace_back(i, nd.begin);
