@@ -184,6 +184,51 @@ class ArgumentList {
   bool owned_ = false;  ///< data_ is in a Block (else a view)
 };
 
+/// The direct members of a group, in order: a vector of node ids in one
+/// word. A graph has a node per occurrence and most are behaviours, which
+/// have none: a std::vector would be three words in each of them, this is a
+/// null pointer; a group's ids are in one block with their count in front.
+class NodeList {
+ public:
+  NodeList() = default;
+  NodeList(std::initializer_list<NodeId> ids);
+  NodeList(const NodeList& o);
+  NodeList& operator=(const NodeList& o);
+  NodeList(NodeList&& o) noexcept : block_(o.block_) { o.block_ = nullptr; }
+  NodeList& operator=(NodeList&& o) noexcept;
+  ~NodeList();
+
+  size_t size() const { return block_ ? block_->size : 0; }
+  bool empty() const { return size() == 0; }
+  const NodeId* begin() const { return block_ ? block_->ids() : nullptr; }
+  const NodeId* end() const { return begin() + size(); }
+  NodeId operator[](size_t i) const { return begin()[i]; }
+  NodeId front() const { return begin()[0]; }
+  NodeId back() const { return begin()[size() - 1]; }
+  void push_back(NodeId id) {
+    if (block_ == nullptr || block_->size == block_->capacity) grow(size() + 1);
+    block_->ids()[block_->size++] = id;
+  }
+  /// Room for `n` ids in all.
+  void reserve(size_t n) {
+    if (n > (block_ ? block_->capacity : 0)) resize(n);
+  }
+  /// Heap bytes it holds.
+  size_t heapBytes() const { return block_ ? sizeof(Block) + block_->capacity * sizeof(NodeId) : 0; }
+  friend bool operator==(const NodeList& a, const NodeList& b);
+  friend bool operator!=(const NodeList& a, const NodeList& b) { return !(a == b); }
+
+ private:
+  struct Block {
+    uint32_t size, capacity;
+    NodeId* ids() { return reinterpret_cast<NodeId*>(this + 1); }
+    const NodeId* ids() const { return reinterpret_cast<const NodeId*>(this + 1); }
+  };
+  void grow(size_t want);      ///< at least `want`, doubling
+  void resize(size_t capacity);  ///< exactly `capacity` (at least size())
+  Block* block_ = nullptr;
+};
+
 /// A While's ensure clause (5.1.6). Every inlined copy of one while block
 /// shares it, like the arguments of a call.
 struct EnsureClause {
@@ -212,7 +257,7 @@ struct Node {
   std::string_view name;  ///< Behaviour: manifest name; Phase/While: the name ("" = anonymous group)
   std::string_view written;  ///< Behaviour: the name as written ("raise mast")
   /// Phase and While: direct members, in order (ensure behaviours last).
-  std::vector<NodeId> members;
+  NodeList members;
 
   // Behaviour.
   ArgumentList arguments;
@@ -225,6 +270,29 @@ struct Node {
 };
 
 class Graph;
+
+/// What Graph::assignIds needs of each node (its parent, its name as a path
+/// segment, a group's Start and End), noted as the nodes are made. Naming
+/// reads it instead of the nodes: the elaborator notes each node while it is
+/// still in cache, which spares a big graph one more pass over its nodes
+/// (they are most of the bytes an elaboration moves).
+class IdGather {
+ public:
+  IdGather();
+  ~IdGather();
+  IdGather(IdGather&&) noexcept;
+  IdGather& operator=(IdGather&&) noexcept;
+  /// Room for this many nodes.
+  void reserve(size_t nodes);
+  /// Notes `n` once its kind, name, parent and (a group's) begin and finish
+  /// are final: every node of the graph once, in index order.
+  void add(const Node& n);
+
+ private:
+  friend class Graph;
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 /// The edges (indices into Graph::edges()) that leave or enter one node, in
 /// the order they were linked. A view: it walks lists threaded through the
@@ -307,9 +375,11 @@ class Graph {
   NodeId end = kNoNode;
   std::string source_name;  ///< the mission file
 
-  /// Fills every node's id from the structure (called by the elaborator),
-  /// in the graph's text.
+  /// Fills every node's id from the structure, in the graph's text.
   void assignIds();
+  /// The same from what `gathered` noted of every node (the elaborator's
+  /// way, see IdGather).
+  void assignIds(IdGather gathered);
   /// Approximate heap bytes held by the graph (for --stats and benchmarks);
   /// what nodes share (arguments, ensure clauses) counts once.
   size_t memoryBytes() const;

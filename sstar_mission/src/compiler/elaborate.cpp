@@ -198,12 +198,17 @@ class ViewMap {
 /// A call resolved once; every inlined copy of it shares what is here (a
 /// million calls are a million of these: kept small).
 struct ResolvedCall {
+  static constexpr uint32_t kAsNamed = 0xffffffffu;
   const Known* known = nullptr;          ///< null if the call has errors
   const ir::Argument* arguments = nullptr;  ///< one per parameter, in the graph
-  std::string_view written;              ///< the name as written, in the graph's text
+  /// The name as written: the manifest name (most calls), or another text
+  /// kept in Elaborator::written_, by index (a view would be 16 bytes more
+  /// in every call; see Elaborator::writtenName).
+  uint32_t written = kAsNamed;
   bool done = false;                     ///< resolved (once, even if it failed)
   const sstar::BehaviourManifest* manifest() const { return known ? known->manifest : nullptr; }
 };
+static_assert(sizeof(ResolvedCall) == 24, "one per call of the mission");
 
 struct ResolvedEnsure {
   ir::EnsureClause clause;
@@ -329,15 +334,18 @@ class Elaborator {
     ir::Graph& g = graph_;
     g.source_name = diags_.source().name();
     g.reserve(total, total + total / 2);
+    ids_.reserve(total);
     g.start = newNode(ir::NodeKind::Start, "", m.start_kw, ir::kNoNode).index;
+    ids_.add(g.node(g.start));
     g.end = newNode(ir::NodeKind::End, "", m.end_kw, ir::kNoNode).index;
+    ids_.add(g.node(g.end));
     if (!lowerSequence(stage, ir::kNoNode, g.start, g.end) && !stage.empty() &&
         warned_stuck_.empty()) {
       diags_.warning(stage.back()->span, "the mission never ends by itself: this last step "
                                          "does not end (a continuous behaviour that nothing "
                                          "stops)");
     }
-    g.assignIds();
+    g.assignIds(std::move(ids_));
     checkProhibitions();
     g_ = nullptr;
     if (diags_.hasErrors()) return ir::Graph{};
@@ -659,6 +667,11 @@ class Elaborator {
     return out.empty() ? "nothing" : out;
   }
 
+  /// The name a resolved call was written with, in the graph's text.
+  std::string_view writtenName(const ResolvedCall& r) const {
+    return r.written == ResolvedCall::kAsNamed ? r.known->name : written_[r.written];
+  }
+
   const ResolvedCall& resolveCall(const ast::Call& c) {
     ResolvedCall& r = calls_.at(c.index);
     if (r.done) return r;
@@ -706,10 +719,10 @@ class Elaborator {
     if (ok) {
       r.known = kn;
       r.arguments = args;
-      if (c.name.words.size() == 1) {
-        r.written = c.name.words.front() == kn->name ? kn->name : graph_.keep(c.name.words.front());
-      } else {
-        r.written = graph_.keep(c.name.text());  // the words joined
+      if (c.name.words.size() != 1 || c.name.words.front() != kn->name) {
+        r.written = static_cast<uint32_t>(written_.size());
+        written_.push_back(c.name.words.size() == 1 ? graph_.keep(c.name.words.front())
+                                                    : graph_.keep(c.name.text()));  // the words joined
       }
     }
     return r;
@@ -1109,7 +1122,8 @@ class Elaborator {
 
   // --- pass 2: the graph ---------------------------------------------------------
   /// A node made in place in the graph; a member of `parent` when `member`.
-  /// `name` is a view of the graph's text (or "").
+  /// `name` is a view of the graph's text (or ""). Whoever makes it notes it
+  /// in ids_ once its structure is final (a group's after its Start and End).
   ir::Node& newNode(ir::NodeKind kind, std::string_view name, Span span, ir::NodeId parent,
                     bool member = true) {
     ir::Node& n = g_->emplace();
@@ -1145,6 +1159,9 @@ class Elaborator {
     g.begin = b;
     g.finish = f;
     g.members.reserve(members);
+    ids_.add(g);
+    ids_.add(g_->node(b));
+    ids_.add(g_->node(f));
     return gnode;
   }
 
@@ -1352,11 +1369,12 @@ class Elaborator {
     const Known& k = *r.known;
     ir::Node& node = newNode(ir::NodeKind::Behaviour, k.name, c.span, parent);
     const ir::NodeId n = node.index;
-    node.written = r.written;
+    node.written = writtenName(r);
     node.arguments = ir::ArgumentList::view(r.arguments, k.params.size());
     node.termination = k.manifest->termination;
     node.duration_estimate = k.duration_estimate;
     node.ensure = ensure;
+    ids_.add(node);
     if (k.prohibited) candidates_.push_back(n);
     return n;
   }
@@ -1456,6 +1474,7 @@ class Elaborator {
   std::vector<Def*> def_of_ast_;   // by PhaseDef/WhileDef::index
   std::vector<const Def*> defining_;
   std::vector<ResolvedCall> calls_;                       // by Call::index
+  std::vector<std::string_view> written_;  ///< names written unlike the manifest's (ResolvedCall)
   std::vector<std::unique_ptr<ResolvedEnsure>> ensures_;  // by WhileDef::index
   size_t resolved_calls_ = 0;
   /// One-word behaviour names found in the catalog (views of the source).
@@ -1464,6 +1483,8 @@ class Elaborator {
   std::unordered_map<const sstar::BehaviourManifest*, std::unique_ptr<Known>> known_;
   /// The graph; pass 1 keeps the calls' arguments in it.
   ir::Graph graph_;
+  /// What naming needs of the nodes made so far (pass 2).
+  ir::IdGather ids_;
   std::vector<ir::NodeId> whiles_;
   std::vector<ir::NodeId> whiles_end_;  ///< by while: the last node of its subtree
   /// The behaviour nodes of manifests some ensure clause prohibits

@@ -1,9 +1,12 @@
 #include "sstar_mission/ir.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 #include <stdexcept>
@@ -874,31 +877,31 @@ const Node* Graph::find(const std::string& id) const {
 
 namespace {
 
-/// A segment as a view (of the node's name, or of a made-up name), with its
-/// hash and first bytes, so that siblings are compared without touching
-/// their nodes again (most names fit in the prefix).
+/// A segment as a view (of the node's name, or of a made-up name) with its
+/// hash, so that siblings are compared without touching their nodes again
+/// (names of different hash or length are told apart without their text).
+/// Naming keeps one per node, and more in its tables: 16 bytes, not the 32
+/// of a string_view and a 64-bit hash.
 struct Segment {
-  std::string_view text;
-  uint64_t hash = 0;
-  uint64_t prefix = 0;  ///< the first 8 bytes, zero-padded
+  const char* data = nullptr;
+  uint32_t size = 0;
+  uint32_t hash = 0;
+  std::string_view text() const { return {data, size}; }
 };
 
-uint64_t hashText(std::string_view s) {
+uint32_t hashText(std::string_view s) {
   uint64_t h = 1469598103934665603ull;  // FNV-1a
   for (char c : s) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  h ^= h >> 32;  // the low bits pick a slot
-  return h;
+  return static_cast<uint32_t>(h ^ (h >> 32));  // the low bits pick a slot
 }
 
 Segment segment(std::string_view s) {
-  Segment g{s, hashText(s), 0};
-  std::memcpy(&g.prefix, s.data(), std::min<size_t>(8, s.size()));
-  return g;
+  return Segment{s.data(), static_cast<uint32_t>(s.size()), hashText(s)};
 }
 
 bool operator==(const Segment& a, const Segment& b) {
-  if (a.hash != b.hash || a.prefix != b.prefix || a.text.size() != b.text.size()) return false;
-  return a.text.size() <= 8 || a.text.substr(8) == b.text.substr(8);
+  return a.hash == b.hash && a.size == b.size &&
+         (a.data == b.data || std::memcmp(a.data, b.data, a.size) == 0);
 }
 
 bool validSegment(std::string_view name) {
@@ -1024,9 +1027,9 @@ void nameSiblings(const uint32_t* kids, size_t m, std::vector<Segment>& seg,
   std::string s, t;
   for (size_t a : later) {
     if (count[a] > 1) {
-      numbered(s, at(a).text, ++seen[at(a)]);
+      numbered(s, at(a).text(), ++seen[at(a)]);
     } else {
-      s.assign(at(a).text);
+      s.assign(at(a).text());
     }
     if (taken.contains(segment(s))) {
       for (size_t j = 1;; ++j) {
@@ -1093,37 +1096,89 @@ class NamedSets {
 
 }  // namespace
 
+/// What naming needs of the nodes, in small arrays (a node is well over a
+/// hundred bytes; these are a few), so that the passes of assignIds stay in
+/// cache.
+struct IdGather::State {
+  std::vector<NodeId> parent;
+  std::vector<Segment> seg;
+  std::vector<std::pair<NodeId, NodeId>> claims;  // (group, its begin or finish)
+  TextChunks made;  // segments that are not a node's name, until the ids are made
+  /// The segments of the names seen last, by where the name's text is: the
+  /// behaviours of one manifest share one view of its name, so most nodes
+  /// find theirs here instead of checking and hashing the name again.
+  struct Recent {
+    const char* data = nullptr;
+    size_t size = 0;
+    bool used = false;
+    Segment seg;
+  };
+  std::array<Recent, 16> recent;
+  /// The segment of a node's name (a made-up one if the name is not valid).
+  Segment named(std::string_view name) {
+    Recent& r = recent[((reinterpret_cast<uintptr_t>(name.data()) >> 3) ^ name.size()) %
+                       recent.size()];
+    if (r.used && r.data == name.data() && r.size == name.size()) return r.seg;
+    r.data = name.data();
+    r.size = name.size();
+    r.used = true;
+    r.seg = validSegment(name) ? segment(name) : segment(made.copy(sanitiseSegment(name)));
+    return r.seg;
+  }
+};
+
+IdGather::IdGather() : state_(std::make_unique<State>()) {}
+IdGather::~IdGather() = default;
+IdGather::IdGather(IdGather&&) noexcept = default;
+IdGather& IdGather::operator=(IdGather&&) noexcept = default;
+
+void IdGather::reserve(size_t nodes) {
+  state_->parent.reserve(nodes);
+  state_->seg.reserve(nodes);
+}
+
+void IdGather::add(const Node& nd) {
+  State& s = *state_;
+  const auto i = static_cast<NodeId>(s.parent.size());
+  if (nd.index != i) throw std::logic_error("ir::IdGather: nodes out of order");
+  static const Segment kStart = segment("start"), kEnd = segment("end");
+  s.parent.push_back(nd.parent);
+  if (nd.kind == NodeKind::Start) {
+    s.seg.push_back(kStart);
+  } else if (nd.kind == NodeKind::End) {
+    s.seg.push_back(kEnd);
+  } else {
+    s.seg.push_back(s.named(nd.name));
+  }
+  if (isGroup(nd)) {
+    s.claims.emplace_back(i, nd.begin);
+    s.claims.emplace_back(i, nd.finish);
+  }
+}
+
 void Graph::assignIds() {
+  IdGather gathered;
+  gathered.reserve(nodes_.size());
+  for (const Node& nd : nodes_) gathered.add(nd);
+  assignIds(std::move(gathered));
+}
+
+void Graph::assignIds(IdGather gathered) {
   const NodeId n = static_cast<NodeId>(nodes_.size());
-  // One pass over the nodes gathers what naming needs into small arrays (a
-  // node is 200 bytes; these are a few), so the later passes stay in cache.
+  IdGather::State& s = *gathered.state_;
+  if (s.parent.size() != n) throw std::logic_error("ir::Graph::assignIds: nodes not gathered");
   std::vector<NodeId> owner(n, kNoNode);  // group whose begin/finish it is
   std::vector<uint8_t> pseudo(n, 0);
-  std::vector<NodeId> key(n);  // the parent, or n at the top level
-  std::vector<Segment> seg(n);
-  TextChunks made;  // segments that are not a node's name, until the ids are made
-  std::vector<std::pair<NodeId, NodeId>> claims;  // (group, its begin or finish)
+  // The parent, or n at the top level (in place of the parents).
+  std::vector<NodeId>& key = s.parent;
+  for (NodeId i = 0; i < n; ++i) {
+    if (key[i] >= i) key[i] = n;
+  }
+  std::vector<Segment>& seg = s.seg;
+  TextChunks& made = s.made;
+  const std::vector<std::pair<NodeId, NodeId>>& claims = s.claims;
   if (start < n) pseudo[start] = 1;
   if (end < n) pseudo[end] = 1;
-  static const Segment kStart = segment("start"), kEnd = segment("end");
-  for (NodeId i = 0; i < n; ++i) {
-    const Node& nd = nodes_[i];
-    if (i + 24 < n) __builtin_prefetch(&nodes_[i + 24]);
-    key[i] = nd.parent < i ? nd.parent : n;
-    if (nd.kind == NodeKind::Start) {
-      seg[i] = kStart;
-    } else if (nd.kind == NodeKind::End) {
-      seg[i] = kEnd;
-    } else if (validSegment(nd.name)) {
-      seg[i] = segment(nd.name);
-    } else {
-      seg[i] = segment(made.copy(sanitiseSegment(nd.name)));
-    }
-    if (isGroup(nd)) {
-      claims.emplace_back(i, nd.begin);
-      claims.emplace_back(i, nd.finish);
-    }
-  }
   // Pseudo-nodes named after their owner: the mission's, and each group's
   // (the first group, by index, that names it).
   for (const auto& [g, p] : claims) {
@@ -1187,7 +1242,7 @@ void Graph::assignIds() {
     if (i + 24 < n) __builtin_prefetch(&nodes_[i + 24], 1);
     if (pseudo[i]) continue;
     Node& nd = nodes_[i];
-    const std::string_view own = seg[i].text;
+    const std::string_view own = seg[i].text();
     if (key[i] != n) {
       nd.id = join(nodes_[key[i]].id, own);
     } else {
@@ -1200,6 +1255,54 @@ void Graph::assignIds() {
       }
     }
   }
+}
+
+NodeList::NodeList(std::initializer_list<NodeId> ids) {
+  reserve(ids.size());
+  for (NodeId id : ids) push_back(id);
+}
+
+NodeList::NodeList(const NodeList& o) {
+  if (o.empty()) return;
+  resize(o.size());
+  std::memcpy(block_->ids(), o.begin(), o.size() * sizeof(NodeId));
+  block_->size = o.block_->size;
+}
+
+NodeList& NodeList::operator=(const NodeList& o) {
+  if (this != &o) *this = NodeList(o);
+  return *this;
+}
+
+NodeList& NodeList::operator=(NodeList&& o) noexcept {
+  if (this != &o) {
+    std::free(block_);
+    block_ = o.block_;
+    o.block_ = nullptr;
+  }
+  return *this;
+}
+
+NodeList::~NodeList() { std::free(block_); }
+
+void NodeList::grow(size_t want) {
+  const size_t have = block_ ? block_->capacity : 0;
+  resize(std::max({want, 2 * have, size_t{4}}));
+}
+
+void NodeList::resize(size_t capacity) {
+  if (capacity > 0xffffffffu) throw std::length_error("ir::NodeList: too many members");
+  const uint32_t size = block_ ? block_->size : 0;
+  // Ids are trivially copyable: realloc moves them with the block.
+  void* p = std::realloc(block_, sizeof(Block) + capacity * sizeof(NodeId));
+  if (p == nullptr) throw std::bad_alloc();
+  block_ = static_cast<Block*>(p);
+  block_->size = size;
+  block_->capacity = static_cast<uint32_t>(capacity);
+}
+
+bool operator==(const NodeList& a, const NodeList& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end());
 }
 
 /// An owned list's arguments, behind their reference count.
@@ -1281,7 +1384,7 @@ size_t Graph::memoryBytes() const {
   // A block the nodes share is divided among its owners, so that the sum
   // counts it once (when this graph holds every reference to it).
   for (const Node& n : nodes_) {
-    b += vectorHeap(n.members) + n.arguments.ownedHeapBytes() + clauseHeap(n.ensure_clause);
+    b += n.members.heapBytes() + n.arguments.ownedHeapBytes() + clauseHeap(n.ensure_clause);
   }
   return b;
 }
