@@ -583,6 +583,9 @@ class GoToTarget final : public PureBehaviour {
     }
     const double goal = ctx.number(kDistance);
     if (s->range <= goal) {
+      // Stopped before the list says it is analysed (what comes next starts
+      // on that), not a cycle later when the runtime retracts the drive.
+      ctx.contribute(kLocomotorOut, Velocity{0, 0});
       {
         auto list = ctx.write<TargetList>(kListOut);
         if (Target* t = list->find(name_)) {
@@ -593,7 +596,7 @@ class GoToTarget final : public PureBehaviour {
       }
       makeCurrent(ctx, kCurrentOut, name_, true);
       ctx.write<CurrentTarget>(kCurrentOut)->analysed = true;
-      return CycleResult::Succeeded;  // the runtime retracts the drive
+      return CycleResult::Succeeded;  // the runtime then retracts the (zero) contribution
     }
     const double err = s->bearing;
     const double turn = std::clamp(1.2 * err, -0.6, 0.6);
