@@ -360,6 +360,24 @@ TEST(Robot, WanderDrivesAndTurnsAwayFromObstaclesAhead) {
   r.step();
   EXPECT_LT(r.reps.locomotor->get().speed, 0.3);
   EXPECT_GT(r.reps.locomotor->get().turn_rate, 0.0);  // turns left
+  // The side readings flicker while it is blocked: it keeps turning left
+  // (swapping every cycle, it would stand in front of the obstacle for good).
+  blocked.readings[0].range = 0.25;  // too near to drive on
+  blocked.readings[1].bearing = M_PI / 3;  // where Wander looks for the open side
+  blocked.readings[2].bearing = -M_PI / 3;
+  blocked.readings[1].range = 0.6;  // now the left is nearer
+  r.reps.proximity->set(blocked, "world", r.clock->now());
+  r.step(0.2);
+  EXPECT_EQ(r.reps.locomotor->get().speed, 0.0);
+  EXPECT_GT(r.reps.locomotor->get().turn_rate, 0.0);
+  // Clear ahead, the choice is forgotten: blocked again with the left
+  // nearer, it turns right.
+  r.reps.proximity->set(open, "world", r.clock->now());
+  r.step(0.2);  // a cycle (every 0.1 s at most)
+  EXPECT_EQ(r.reps.locomotor->get().turn_rate, 0.0);
+  r.reps.proximity->set(blocked, "world", r.clock->now());
+  r.step(0.2);
+  EXPECT_LT(r.reps.locomotor->get().turn_rate, 0.0);
 }
 
 TEST(Robot, WaitEndsAfterItsTime) {

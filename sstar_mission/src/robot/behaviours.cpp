@@ -438,6 +438,7 @@ class Wander final : public PureBehaviour {
   }
   explicit Wander(const InstanceConfig&) {}
   CycleResult cycle(CycleContext& ctx) override {
+    if (ctx.firstCycle()) turning_ = 0;
     const Proximity p = ctx.get<Proximity>(kProximityIn);
     const double speed = ctx.number(kSpeed);
     const double ahead = p.nearestWithin(0, 40 * kDeg);
@@ -446,15 +447,23 @@ class Wander final : public PureBehaviour {
     constexpr double kAvoid = 0.8;  // m
     Velocity v{speed, 0};
     if (ahead < kAvoid) {
-      // Slow down and turn towards the more open side.
+      // Slow down and turn towards the more open side, chosen once and kept
+      // until the way ahead is clear: side readings that flicker would
+      // otherwise swap the turn every cycle and, stopped in front of an
+      // obstacle, the rover would never turn away.
+      if (turning_ == 0) turning_ = left >= right ? 1 : -1;
       v.speed = speed * std::max(0.0, (ahead - 0.3) / (kAvoid - 0.3));
-      v.turn_rate = left >= right ? 0.8 : -0.8;
-    } else if (std::min(left, right) < 0.5 * kAvoid) {
-      v.turn_rate = left >= right ? 0.4 : -0.4;
+      v.turn_rate = 0.8 * turning_;
+    } else {
+      turning_ = 0;
+      if (std::min(left, right) < 0.5 * kAvoid) v.turn_rate = left >= right ? 0.4 : -0.4;
     }
     ctx.contribute(kLocomotorOut, v);
     return CycleResult::Continue;
   }
+
+ private:
+  int turning_ = 0;  ///< the side it turns to while something is ahead (+1 left), 0 none
 };
 
 }  // namespace
