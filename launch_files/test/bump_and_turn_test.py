@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""rostest: thesis figure 8, bump-and-turn, in the cluttered world
-(bump_and_turn.test). The mission runs Wander for ~duration seconds of
+"""rostest: thesis figure 8, bump-and-turn, in the kerbs world
+(bump_and_turn.test: kerbs and flat stones the sonar misses, the first across
+the start). The mission runs Wander for ~duration seconds of
 simulated time beside the executive's supporting Collide. Asserted from the
 trace, the bumpers and the rover's ground truth:
 
@@ -27,7 +28,7 @@ from wait_util import mission_end, wait_for
 class BumpAndTurnTest(unittest.TestCase):
     def test_wander_and_collide_keep_the_rover_moving(self):
         rospy.init_node("bump_and_turn_test")
-        ns = rospy.get_param("~rover", "rover1")
+        ns = rospy.get_param("~rover", "rover")
         duration = rospy.get_param("~duration", 180.0)
         min_bumps = rospy.get_param("~min_bumps", 1)
         window = rospy.get_param("~window", 30.0)

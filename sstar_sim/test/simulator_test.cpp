@@ -100,6 +100,29 @@ TEST(Simulator, AWallStopsTheRoverAndPressesTheFrontBumper) {
   EXPECT_FALSE(r.blocked());
 }
 
+// Figure 8's world: driving straight from the start, the rover runs into the
+// kerb across its way within a few seconds, and the front sonar does not
+// hear it coming.
+TEST(Simulator, TheKerbsWorldsFirstKerbIsFeltNotHeard) {
+  const World w = world("kerbs");
+  ASSERT_EQ(w.robots.size(), 1u);
+  Simulator sim(w, {});
+  const RobotStart& s = w.robots[0];
+  Rover& r = sim.addRover(s.name, rover(), {s.x, s.y, s.yaw});
+  double nearest = INFINITY;
+  int steps = 0;
+  for (; steps < 600 && r.bumpers() == 0; ++steps) {
+    if (steps % 20 == 0) r.drive().command(velocity(0.3));
+    sim.step();
+    for (std::size_t i = 0; i < r.model().sonars.size(); ++i)
+      if (r.model().sonars[i].name == "sonar_0") nearest = std::min(nearest, r.sonarRanges()[i]);
+  }
+  ASSERT_NE(r.bumpers(), 0u) << "no bump in 6 s";
+  EXPECT_EQ(r.bumpers(), 1u) << "the front bumper";
+  EXPECT_LT(steps, 400);  // 0.8 m at 0.3 m/s, less the bumper's reach
+  EXPECT_GT(nearest, 2.0);  // the front sonar: the kerb was 0.8 m ahead
+}
+
 TEST(Simulator, BlockedDistanceCommandAbortsAsStalled) {
   Simulator sim(wallAt(1.0), {});
   Rover& r = sim.addRover("rover", rover(), {0, 0, 0});

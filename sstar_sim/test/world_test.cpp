@@ -59,7 +59,7 @@ TEST_P(ShippedWorld, LoadsWithoutErrors) {
 
 INSTANTIATE_TEST_SUITE_P(Worlds, ShippedWorld,
                          ::testing::Values("empty.world.yaml", "target_field.world.yaml", "open_field.world.yaml", "crate_field.world.yaml",
-                                           "cluttered.world.yaml"));
+                                           "cluttered.world.yaml", "kerbs.world.yaml"));
 
 TEST(ShippedWorlds, EmptyHasOnlyGroundAndSky) {
   World w;
