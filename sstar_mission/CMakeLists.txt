@@ -27,6 +27,7 @@ add_library(sstar_mission_compiler
   src/compiler/lexer.cpp
   src/compiler/netdot.cpp
   src/compiler/netplan.cpp
+  src/compiler/network_file.cpp
   src/compiler/parser.cpp
   src/compiler/source.cpp
   src/compiler/units.cpp
@@ -98,6 +99,7 @@ if(CATKIN_ENABLE_TESTING)
     test/mapping_test.cpp
     test/missionc_test.cpp
     test/netplan_test.cpp
+    test/network_file_test.cpp
     test/parser_test.cpp
     test/robot_test.cpp
     test/targets_test.cpp

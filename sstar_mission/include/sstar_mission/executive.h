@@ -46,6 +46,8 @@ namespace sstar::mission {
 /// without taking their ids.
 inline constexpr const char* kOwnIdPrefix = "executive/";
 
+struct NetworkFile;
+
 /// Values match sstar_msgs/MissionStatus.
 enum class MissionState : uint8_t {
   Idle = 0,
@@ -161,6 +163,17 @@ class Executive {
   /// the diagnostics; the running mission goes on) or Running.
   MissionReport submit(const std::string& name, const std::string& text,
                        const std::string& file = "", bool keep_pseudo_behaviours = false);
+  /// Reads `text` as a network file (network_file.h, docs/network_file.md);
+  /// if it loads, stops the running mission (Preempted) and runs the
+  /// network in its place, reported as a mission: Running, then Succeeded
+  /// once its `until` holds (without one it runs until replaced or
+  /// cancelled). The default behaviour stops while it runs. A behaviour the
+  /// executive already runs (Collide, a supporting behaviour) is not added
+  /// again: its own instance serves (a warning says so). Rejected (with the
+  /// diagnostics; the running mission goes on) if it does not load or
+  /// cannot be built. `name` empty: the file's `name`.
+  MissionReport submitNetwork(const std::string& name, const std::string& text,
+                              const std::string& file = "");
   /// Stops the running mission, if any, ending it in `as` (Preempted or
   /// Aborted) with `message`. The default behaviour resumes.
   void cancel(MissionState as, const std::string& message);
@@ -188,6 +201,12 @@ class Executive {
   void announce();
   MissionReport rejected(const std::string& name, const SourceFile& source,
                          const Diagnostics& diags);
+  /// Whether `plan` can be built in the network; the reasons go to `diags`.
+  bool buildable(const NetworkPlan& plan, const ir::Graph* graph, Diagnostics& diags);
+  /// Replaces the running mission by `plan` (a compiled mission's, or a
+  /// network file's when `network` is set).
+  MissionReport launch(const std::string& name, const SourceFile& source, const Diagnostics& diags,
+                       NetworkPlan plan, ir::Graph graph, const NetworkFile* network);
 
   ExecutiveOptions options_;
   const BehaviourRegistry* registry_;

@@ -58,6 +58,7 @@ struct PlanInstance {
   Role role = Role::Mission;
   std::vector<std::optional<PlanBinding>> arguments;  ///< per manifest parameter
   std::optional<bool> reactive;
+  std::optional<sstar::StartMode> start_mode;  ///< empty: the manifest's (network files set it)
   std::optional<double> period;  ///< seconds
   std::vector<std::string> incompatible_types;
   std::vector<std::string> incompatible_instances;
@@ -256,6 +257,11 @@ Instantiated instantiate(const NetworkPlan& plan, sstar::Network& net, sstar::Gr
 /// labels and lists are moved into the network instead of copied. The plan
 /// is left valid but with those strings and lists unspecified.
 Instantiated instantiate(NetworkPlan&& plan, sstar::Network& net, sstar::GroupId group = 0);
+
+/// The while-ensure predicate `e` over the network's representations (the
+/// core's predicate tree). Throws sstar::ConfigError, naming `who`, if it
+/// reads a representation the network lacks.
+sstar::PredicatePtr toPredicate(const ir::Expr& e, sstar::Network& net, const std::string& who);
 
 /// The network in the thesis's figure-13 style: behaviours (hexagons),
 /// representations (boxes), status representations, trigger arrows (bold),

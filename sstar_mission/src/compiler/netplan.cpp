@@ -709,8 +709,6 @@ sstar::BehaviourInstance* Instantiated::find(const std::string& id) const {
   return nullptr;
 }
 
-namespace {
-
 sstar::PredicatePtr toPredicate(const ir::Expr& e, sstar::Network& net, const std::string& who) {
   using P = sstar::Predicate;
   auto child = [&](size_t k) { return toPredicate(e.children.at(k), net, who); };
@@ -746,8 +744,6 @@ sstar::PredicatePtr toPredicate(const ir::Expr& e, sstar::Network& net, const st
   }
   throw sstar::ConfigError("while '" + who + "': malformed predicate");
 }
-
-}  // namespace
 
 namespace {
 
@@ -791,6 +787,7 @@ Instantiated build(Plan& plan, sstar::Network& net, sstar::GroupId group) {
     sstar::InstanceConfig cfg;
     cfg.group = group;
     cfg.reactive = pi.reactive;
+    cfg.start_mode = pi.start_mode;
     if (pi.period) cfg.period = sstar::seconds(*pi.period);
     // Only the lists that hold something: a missing list is all defaults
     // (InstanceConfig), and most instances have only numbers or only

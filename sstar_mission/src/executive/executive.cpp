@@ -8,6 +8,7 @@
 #include "sstar_core/completion.h"
 #include "sstar_core/registry.h"
 #include "sstar_mission/compile.h"
+#include "sstar_mission/network_file.h"
 
 namespace sstar::mission {
 
@@ -47,6 +48,9 @@ struct Executive::Mission {
   /// Every instance id of the group: the stops that removing it makes are
   /// delivered after its instances are gone, and still are this mission's.
   std::unordered_set<std::string> ids;
+  /// A network file's: when its work is done (null: never, by itself).
+  PredicatePtr until;
+  std::string until_error;  ///< the last evaluation error reported
 };
 
 namespace {
@@ -233,13 +237,54 @@ MissionReport Executive::submit(const std::string& name, const std::string& text
   popts.default_behaviour = "-";  // the executive's own, in group 0
   popts.present = present_;
   NetworkPlan plan = planNetwork(compiled.graph, catalog_, popts);
+  if (!buildable(plan, &compiled.graph, diags)) return rejected(name, source, diags);
+  return launch(name, source, diags, std::move(plan), std::move(compiled.graph), nullptr);
+}
+
+MissionReport Executive::submitNetwork(const std::string& name, const std::string& text,
+                                       const std::string& file) {
+  deliver();
+  const std::string shown = file.empty() ? (name.empty() ? "network" : name) : file;
+  SourceFile source(shown, text);
+  Diagnostics diags(source);
+  NetworkFile nf;
+  if (!loadNetworkFile(source, catalog_, nf, diags)) return rejected(name, source, diags);
+  for (const std::string& rep : nf.initialise) {
+    if (rep != robot::kTargetList && rep != robot::kCurrentTarget) {
+      diags.error(Span{}, "the executive cannot initialise '" + rep + "' (it can: " +
+                              robot::kTargetList + ", " + robot::kCurrentTarget + ")");
+      return rejected(name, source, diags);
+    }
+  }
+  // A behaviour the executive runs already (a supporting behaviour, the
+  // default) is not added twice: the executive's instance serves.
+  std::vector<PlanInstance> kept;
+  for (PlanInstance& pi : nf.plan.instances) {
+    const BehaviourInstance* own = nullptr;
+    for (const BehaviourInstance* s : supporting_) {
+      if (s != default_ && s->manifest().name == pi.behaviour) own = s;
+    }
+    if (own == nullptr) {
+      kept.push_back(std::move(pi));
+      continue;
+    }
+    diags.warning(Span{}, "'" + pi.id + "': the executive's own instance '" + own->id() +
+                              "' is this behaviour (5.3); the network does not add another");
+  }
+  nf.plan.instances = std::move(kept);
+  if (!buildable(nf.plan, nullptr, diags)) return rejected(name, source, diags);
+  return launch(name.empty() ? nf.name : name, source, diags, std::move(nf.plan), ir::Graph{},
+                &nf);
+}
+
+bool Executive::buildable(const NetworkPlan& plan, const ir::Graph* graph, Diagnostics& diags) {
   // Everything the plan binds must exist before the running mission is
   // touched: a mission that cannot be built changes nothing.
   for (const std::string& rep : plan.representations) {
     if (!net_->representation(rep)) {
       diags.error(Span{}, "the mission needs representation '" + rep +
                               "', which this robot does not have");
-      return rejected(name, source, diags);
+      return false;
     }
   }
   // And those its behaviours bind by default (an argument may override a
@@ -257,10 +302,10 @@ MissionReport Executive::submit(const std::string& name, const std::string& text
       for (const SlotSpec& slot : *slots) {
         if (slot.default_rep.empty() || net_->representation(slot.default_rep) || bound(slot.name))
           continue;
-        diags.error(pi.node == ir::kNoNode ? Span{} : compiled.graph.node(pi.node).span,
+        diags.error(graph == nullptr || pi.node == ir::kNoNode ? Span{} : graph->node(pi.node).span,
                     "'" + m->name + "' needs representation '" + slot.default_rep +
                         "', which this robot does not have");
-        return rejected(name, source, diags);
+        return false;
       }
     }
   }
@@ -274,10 +319,15 @@ MissionReport Executive::submit(const std::string& name, const std::string& text
       diags.error(Span{}, "instance id '" + pi.id +
                               "' is taken by one of the executive's own behaviours; rename "
                               "the top-level phase or while that makes it");
-      return rejected(name, source, diags);
+      return false;
     }
   }
+  return true;
+}
 
+MissionReport Executive::launch(const std::string& name, const SourceFile& source,
+                                const Diagnostics& diags, NetworkPlan plan, ir::Graph graph,
+                                const NetworkFile* network) {
   if (mission_ && mission_->report.state == MissionState::Running)
     finish(MissionState::Preempted, "replaced by mission '" + name + "'", false);
   mission_exceptions_.clear();
@@ -296,11 +346,13 @@ MissionReport Executive::submit(const std::string& name, const std::string& text
     roles.push_back(pi.role);
     if (pi.role == PlanInstance::Role::Mission) m->behaviour_nodes.push_back(pi.node);
   }
-  m->graph = std::move(compiled.graph);
+  m->graph = std::move(graph);
   mission_ = std::move(m);
   Instantiated made;
   try {
     made = instantiate(std::move(plan), *net_, mission_->group);
+    if (network != nullptr && network->until)
+      mission_->until = toPredicate(*network->until, *net_, "until");
   } catch (const std::exception& e) {
     net_->removeGroup(mission_->group);
     mission_->report.state = MissionState::Aborted;
@@ -325,10 +377,36 @@ MissionReport Executive::submit(const std::string& name, const std::string& text
     stop.description = "the mission starts: the default behaviour stops";
     net_->addRule(stop);
   }
-  net_->start();  // arms the plan's own supporting behaviours
+  if (network != nullptr && default_ != nullptr) {
+    // A network has no Start: the default behaviour stops as it is armed.
+    const BehaviourState s = default_->status().lifecycle;
+    if (s == BehaviourState::Active || s == BehaviourState::Running) net_->stop(*default_);
+  }
+  net_->start();  // arms the plan's own supporting behaviours, and a network's instances
   mission_->report.started = net_->clock().now();
   announce();
   if (made.start != nullptr) net_->activate(*made.start);
+  if (network != nullptr) {
+    // Written afresh once the instances are armed: their daemons see it.
+    const Time now = net_->clock().now();
+    // The current target first: SelectCurrentTarget starts on the list's
+    // change only when there is no current target.
+    std::vector<std::string> order;
+    for (const char* rep : {robot::kCurrentTarget, robot::kTargetList}) {
+      if (std::find(network->initialise.begin(), network->initialise.end(), rep) !=
+          network->initialise.end())
+        order.emplace_back(rep);
+    }
+    for (const std::string& rep : order) {
+      if (rep == robot::kTargetList) {
+        robot::TargetList list;
+        for (const auto& t : options_.targets) list.targets.push_back(robot::Target{t});
+        targets_.list->set(std::move(list), "executive", now);
+      } else if (rep == robot::kCurrentTarget) {
+        targets_.current->set(robot::CurrentTarget{}, "executive", now);
+      }
+    }
+  }
   return report();
 }
 
@@ -362,8 +440,23 @@ void Executive::cancel(MissionState as, const std::string& message) {
 
 void Executive::poll() {
   deliver();
-  if (!mission_ || mission_->report.state != MissionState::Running || mission_->end == nullptr)
+  if (!mission_ || mission_->report.state != MissionState::Running) return;
+  if (mission_->until) {
+    // A network file's: done when its condition holds.
+    const Predicate::Result r = mission_->until->evaluate();
+    if (!r.error.empty() && r.error != mission_->until_error) {
+      mission_->until_error = r.error;
+      raise(ExceptionKind::RuntimeError, "until", "the network's 'until' cannot be evaluated: " + r.error);
+    }
+    if (r.holds) {
+      uint32_t ended = 0;
+      for (BehaviourInstance* b : mission_->behaviours) ended += b->status().ended() ? 1 : 0;
+      mission_->report.instances_ended = ended;
+      finish(MissionState::Succeeded, "until " + mission_->until->text());
+    }
     return;
+  }
+  if (mission_->end == nullptr) return;
   if (!mission_->end->status().ended()) return;
   // Counted before the group goes.
   bool failed = false;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -148,25 +149,56 @@ void makeCurrent(const CycleContext& ctx, size_t current_out, const std::string&
   c->acquired = acquired;
 }
 
+/// The start conditions of the behaviours below, for instances armed to
+/// start on a trigger (a network file's, thesis 5.5.1, docs/network_file.md):
+/// relevant() asks the condition only before the start; once started, every
+/// trigger is worth a cycle, as in a mission (where they start at once and
+/// relevant() is not asked before the first cycle).
+class StartCondition {
+ public:
+  bool relevant(bool ready) const { return started_ || ready; }
+  void started() { started_ = true; }
+  void ended() { started_ = false; }
+
+ private:
+  bool started_ = false;
+};
+
+/// The current target, when the `target` slot is bound to it (a start
+/// condition waits for its state); empty when it names a target (a symbol).
+std::optional<CurrentTarget> currentOf(const CycleContext& ctx, size_t target_slot) {
+  if (!ctx.inputField(target_slot).empty()) return std::nullopt;
+  return ctx.get<CurrentTarget>(target_slot);
+}
+
 // --- the list ---------------------------------------------------------------------
 
 /// 4.5: reads the first target of the list not yet analysed into the current
-/// target; fails when none is left.
+/// target; fails when none is left. Armed on a trigger, it starts when the
+/// list changes with a target left and no current target (none yet, or
+/// UpdateTargetList is done with it).
 class SelectCurrentTarget final : public PureBehaviour {
  public:
-  enum In { kListIn };
+  enum In { kListIn, kCurrentIn };
   enum Out { kCurrentOut };
   static BehaviourManifest manifest() {
     BehaviourManifest m;
     m.name = "SelectCurrentTarget";
     m.description = "Make the first target of the list not yet analysed the current one";
-    m.inputs = {slot("list", "TargetList", kTargetList, false, "The targets")};
+    m.inputs = {slot("list", "TargetList", kTargetList, true, "The targets"),
+                slot("current", "CurrentTarget", kCurrentTarget, false, "Whether one is current")};
     m.outputs = {slot("current", "CurrentTarget", kCurrentTarget, false)};
     m.duration_estimate = seconds(0);
     return m;
   }
   explicit SelectCurrentTarget(const InstanceConfig&) {}
+  bool relevant(const CycleContext& ctx) override {
+    return start_.relevant(ctx.get<TargetList>(kListIn).head() != nullptr &&
+                           ctx.get<CurrentTarget>(kCurrentIn).name.empty());
+  }
+  void onEnd(CycleContext&, EndReason) override { start_.ended(); }
   CycleResult cycle(CycleContext& ctx) override {
+    start_.started();
     const TargetList list = ctx.get<TargetList>(kListIn);
     const Target* head = list.head();
     if (head == nullptr) {
@@ -178,27 +210,44 @@ class SelectCurrentTarget final : public PureBehaviour {
     ctx.set(kCurrentOut, CurrentTarget{head->spec.name, false, false});
     return CycleResult::Succeeded;
   }
+
+ private:
+  StartCondition start_;
 };
 
 /// 4.5: refreshes the list once the current target is done: an analysed one
 /// is ticked off (if GoToTarget has not already), one that is not goes to
-/// the end of the list, to be tried again later.
+/// the end of the list, to be tried again later. Then there is no current
+/// target until SelectCurrentTarget picks the next one: it is cleared before
+/// the list is written, and SelectCurrentTarget starts on the list's change
+/// (5.5.1: "the change in the status of the target is detected by the
+/// UpdateTargetList behaviour, which makes the next target descriptor
+/// available"). Armed on a trigger, it starts when the current target is
+/// analysed.
 class UpdateTargetList final : public PureBehaviour {
  public:
   enum In { kCurrentIn };
-  enum Out { kListOut };
+  enum Out { kListOut, kCurrentOut };
   static BehaviourManifest manifest() {
     BehaviourManifest m;
     m.name = "UpdateTargetList";
     m.description = "Tick the current target off the list, or move it to the end if not analysed";
-    m.inputs = {slot("current", "CurrentTarget", kCurrentTarget, false)};
-    m.outputs = {slot("list", "TargetList", kTargetList, false)};
+    m.inputs = {slot("current", "CurrentTarget", kCurrentTarget, true)};
+    m.outputs = {slot("list", "TargetList", kTargetList, false),
+                 slot("current", "CurrentTarget", kCurrentTarget, false)};
     m.duration_estimate = seconds(0);
     return m;
   }
   explicit UpdateTargetList(const InstanceConfig&) {}
+  bool relevant(const CycleContext& ctx) override {
+    const CurrentTarget c = ctx.get<CurrentTarget>(kCurrentIn);
+    return start_.relevant(!c.name.empty() && c.analysed);
+  }
+  void onEnd(CycleContext&, EndReason) override { start_.ended(); }
   CycleResult cycle(CycleContext& ctx) override {
+    start_.started();
     const CurrentTarget current = ctx.get<CurrentTarget>(kCurrentIn);
+    if (!current.name.empty()) ctx.set(kCurrentOut, CurrentTarget{});
     auto list = ctx.write<TargetList>(kListOut);  // written either way: the list is refreshed
     auto it = std::find_if(list->targets.begin(), list->targets.end(),
                            [&](const Target& t) { return t.spec.name == current.name; });
@@ -213,6 +262,9 @@ class UpdateTargetList final : public PureBehaviour {
     }
     return CycleResult::Succeeded;
   }
+
+ private:
+  StartCondition start_;
 };
 
 // --- vision --------------------------------------------------------------------------
@@ -383,7 +435,15 @@ class ScanForTarget final : public PureBehaviour {
     return m;
   }
   explicit ScanForTarget(const InstanceConfig&) {}
+  /// Armed on a trigger: it starts on a frame while the current target is
+  /// neither acquired nor analysed (after a failed sweep, on the next one).
+  bool relevant(const CycleContext& ctx) override {
+    const std::optional<CurrentTarget> c = currentOf(ctx, kTargetIn);
+    return start_.relevant(!c || (!c->name.empty() && !c->acquired && !c->analysed));
+  }
+  void onEnd(CycleContext&, EndReason) override { start_.ended(); }
   CycleResult cycle(CycleContext& ctx) override {
+    start_.started();
     const MastState mast = ctx.get<MastState>(kMastIn);
     if (ctx.firstCycle()) {
       name_ = targetName(ctx, kTargetIn);
@@ -440,6 +500,7 @@ class ScanForTarget final : public PureBehaviour {
 
  private:
   static constexpr int kMaxCentrings = 12;
+  StartCondition start_;
   Time commanded_at_{0};
   int centrings_ = 0;
   std::string name_;
@@ -480,7 +541,15 @@ class TrackTarget final : public PureBehaviour {
     return m;
   }
   explicit TrackTarget(const InstanceConfig&) {}
+  /// Armed on a trigger: it starts once the current target is acquired and
+  /// not yet analysed.
+  bool relevant(const CycleContext& ctx) override {
+    const std::optional<CurrentTarget> c = currentOf(ctx, kTargetIn);
+    return start_.relevant(!c || (!c->name.empty() && c->acquired && !c->analysed));
+  }
+  void onEnd(CycleContext&, EndReason) override { start_.ended(); }
   CycleResult cycle(CycleContext& ctx) override {
+    start_.started();
     if (ctx.firstCycle()) {
       name_ = targetName(ctx, kTargetIn);
       last_seen_ = ctx.now();
@@ -518,6 +587,7 @@ class TrackTarget final : public PureBehaviour {
   }
 
  private:
+  StartCondition start_;
   std::string name_;
   Time last_seen_{0};
   int64_t last_frame_ = 0;
@@ -554,7 +624,15 @@ class GoToTarget final : public PureBehaviour {
     return m;
   }
   explicit GoToTarget(const InstanceConfig&) {}
+  /// Armed on a trigger: as TrackTarget, once the current target is
+  /// acquired and not yet analysed.
+  bool relevant(const CycleContext& ctx) override {
+    const std::optional<CurrentTarget> c = currentOf(ctx, kTargetIn);
+    return start_.relevant(!c || (!c->name.empty() && c->acquired && !c->analysed));
+  }
+  void onEnd(CycleContext&, EndReason) override { start_.ended(); }
   CycleResult cycle(CycleContext& ctx) override {
+    start_.started();
     if (ctx.firstCycle()) {
       name_ = targetName(ctx, kTargetIn);
       last_frame_ = 0;
@@ -611,6 +689,7 @@ class GoToTarget final : public PureBehaviour {
 
  private:
   static constexpr double kDetour = 3.0;  // s
+  StartCondition start_;
   std::string name_;
   int64_t last_frame_ = 0;
   Time detour_until_{0};
