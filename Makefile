@@ -8,7 +8,7 @@
 #   make bench   build and run the benchmarks
 #   make lint    catkin_lint -W1 over all packages
 #   make asan    build and run the unit tests under AddressSanitizer + UBSan (build_asan/)
-#   make fuzz    fuzz the whole mission compiler (FUZZ_SECONDS, default 60)
+#   make fuzz    fuzz the mission compiler and the network file reader (FUZZ_SECONDS each, default 60)
 
 SHELL := /bin/bash
 ROOT := $(CURDIR)
@@ -104,11 +104,11 @@ asan:
 	  LSAN_OPTIONS=suppressions=$(ROOT)/scripts/lsan.supp $(ASAN_CATKIN) run_tests
 	catkin_test_results --verbose build_asan/test_results
 
-# libFuzzer over the whole mission compiler, with ASan + UBSan (clang).
+# libFuzzer over the whole mission compiler and over the network file
+# reader, with ASan + UBSan (clang); each runs FUZZ_SECONDS.
 FUZZ_SECONDS ?= 60
 FUZZ_DIR := build_fuzz
-FUZZ_SOURCES := $(wildcard sstar_mission/src/compiler/*.cpp) $(wildcard sstar_core/src/*.cpp) \
-  sstar_mission/fuzz/compiler_fuzzer.cpp
+FUZZ_SOURCES := $(wildcard sstar_mission/src/compiler/*.cpp) $(wildcard sstar_core/src/*.cpp)
 FUZZ_OBJECTS := $(patsubst %.cpp,$(FUZZ_DIR)/obj/%.o,$(FUZZ_SOURCES))
 FUZZ_CXX := clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined \
   -fno-sanitize-recover=undefined
@@ -117,14 +117,16 @@ $(FUZZ_DIR)/obj/%.o: %.cpp $(wildcard sstar_mission/include/sstar_mission/*.h) \
 	@mkdir -p $(dir $@)
 	$(FUZZ_CXX) -Isstar_mission/include -Isstar_core/include -Isstar_core/src \
 	  '-DSSTAR_MISSION_DIR="$(ROOT)/sstar_mission"' -c $< -o $@
-$(FUZZ_DIR)/compiler_fuzzer: $(FUZZ_OBJECTS)
+$(FUZZ_DIR)/%_fuzzer: $(FUZZ_OBJECTS) $(FUZZ_DIR)/obj/sstar_mission/fuzz/%_fuzzer.o
 	$(FUZZ_CXX) $^ -lyaml-cpp -pthread -o $@
 fuzz:
 	@scripts/deps.sh fuzz
-	$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_DIR)/compiler_fuzzer
-	mkdir -p $(FUZZ_DIR)/corpus
+	$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_DIR)/compiler_fuzzer $(FUZZ_DIR)/network_file_fuzzer
+	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/network_corpus
 	$(FUZZ_DIR)/compiler_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
 	  -print_final_stats=1 $(FUZZ_DIR)/corpus sstar_mission/fuzz/corpus
+	$(FUZZ_DIR)/network_file_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
+	  -print_final_stats=1 $(FUZZ_DIR)/network_corpus sstar_mission/fuzz/network_corpus
 
 clean:
 	rm -rf build devel build_asan devel_asan build_fuzz

@@ -2,10 +2,14 @@
      Starts the simulator, robot_state_publisher with the URDF and the
      executive (docs/executive.md) in the rover's namespace, which compiles
      and runs the mission file; `rviz:=true` watches it live. New missions
-     can be published on /<rover>/mission or sent to /<rover>/execute_mission. -->
+     can be published on /<rover>/mission or sent to /<rover>/execute_mission,
+     network files on /<rover>/network. -->
 <launch>
   <!-- The mission file to run at start ("" = none: wait for one). -->
   <arg name="mission" default=""/>
+  <!-- Or a network file (docs/network_file.md), e.g. the thesis's figure 10
+       or 11 in $(find sstar_mission)/networks/; not both. -->
+  <arg name="network" default=""/>
   <arg name="world" default="$(find sstar_sim)/worlds/target_field.world.yaml"/>
   <arg name="rover" default="rover"/>
   <arg name="rover_count" default="-1"/>
@@ -43,6 +47,7 @@
       <rosparam command="load" file="$(arg targets)"/>
       <rosparam command="load" file="$(arg landmarks)"/>
       <param name="mission_file" value="$(arg mission)"/>
+      <param name="network_file" value="$(arg network)"/>
       <param name="trace_file" value="$(arg trace_file)"/>
       <param name="default_behaviour" value="$(arg default_behaviour)"/>
       <param name="map/enabled" value="$(arg map)"/>

@@ -25,7 +25,7 @@
               /$(arg rover)/mast/status /$(arg rover)/mast/command /$(arg rover)/cmd_vel
               /$(arg rover)/stereo/left/camera_info /$(arg rover)/stereo/right/camera_info
               /$(arg rover)/stereo/left/image_throttled /$(arg rover)/stereo/right/image_throttled
-              /$(arg rover)/mission /$(arg rover)/mission_status /$(arg rover)/exceptions
+              /$(arg rover)/mission /$(arg rover)/network /$(arg rover)/mission_status /$(arg rover)/exceptions
               /$(arg rover)/trace /$(arg rover)/network_state /$(arg rover)/network_markers
               /$(arg rover)/map /$(arg rover)/map_metadata /$(arg rover)/panorama
               -e '/$(arg rover)/sonar/.*|/$(arg rover)/representations/.*|/$(arg rover)/status/.*'"/>

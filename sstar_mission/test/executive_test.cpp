@@ -281,6 +281,94 @@ TEST(Executive, AMissionMayNameTheExecutivesOwnBehaviours) {
   EXPECT_EQ(rig.exec->report().state, MissionState::Running);
 }
 
+// A network file (network_file.h) in a mission's place: the default
+// behaviour stops while it runs, `until` ends it, and it is reported and
+// traced as a mission.
+TEST(Executive, ANetworkFileRunsUntilItsConditionHolds) {
+  Rig rig;
+  const std::string text =
+      "version: 1\nname: ahead\ninstances:\n"
+      "  - {behaviour: MoveForward, arguments: {distance: 2}, reactive: false, start: immediate}\n"
+      "until: Pose.x >= 0.5\n";
+  MissionReport r = rig.exec->submitNetwork("", text, "ahead.network.yaml");
+  ASSERT_EQ(r.state, MissionState::Running) << r.diagnostics_text;
+  EXPECT_EQ(r.name, "ahead");
+  EXPECT_EQ(r.instances_total, 1u);
+  rig.step();
+  EXPECT_TRUE(rig.exec->defaultBehaviour()->status().ended());
+  rig.run(0.5);
+  r = rig.exec->report();
+  ASSERT_EQ(r.running, std::vector<std::string>{"MoveForward"});
+  ASSERT_TRUE(rig.runUntil(MissionState::Succeeded, 20));
+  r = rig.exec->report();
+  EXPECT_EQ(r.message, "until Pose.x >= 0.5");
+  // Ended there: MoveForward stopped with the network, well short of 2 m.
+  const double x = rig.exec->robot().pose->get().x;
+  EXPECT_GE(x, 0.5);
+  EXPECT_LT(x, 0.6);
+  EXPECT_EQ(rig.exec->network().instance("MoveForward"), nullptr);
+  rig.step();
+  EXPECT_FALSE(rig.exec->defaultBehaviour()->status().ended());  // Wander resumes
+  EXPECT_EQ(rig.count("\"mission_id\":1,\"name\":\"ahead\",\"state\":\"succeeded\""), 1u);
+  EXPECT_GE(rig.count("\"mission_id\":1,\"instance\":\"MoveForward\""), 2u);
+}
+
+TEST(Executive, ANetworkFileThatDoesNotLoadIsRejectedAndTheRunningOneGoesOn) {
+  Rig rig;
+  ASSERT_EQ(rig.exec->submit("long", "start wait (30) end").state, MissionState::Running);
+  MissionReport r = rig.exec->submitNetwork("bad", "version: 1\ninstances:\n  - {behaviour: Wiat}\n",
+                                            "bad.network.yaml");
+  EXPECT_EQ(r.state, MissionState::Rejected);
+  ASSERT_FALSE(r.diagnostics.empty());
+  EXPECT_EQ(r.diagnostics[0].line, 3u);
+  EXPECT_EQ(r.diagnostics[0].column, 17u);
+  EXPECT_NE(r.diagnostics_text.find("bad.network.yaml:3:17: error: unknown behaviour 'Wiat'"),
+            std::string::npos)
+      << r.diagnostics_text;
+  // Loads, but the executive cannot initialise that.
+  r = rig.exec->submitNetwork("init", "version: 1\ninstances: [{behaviour: Wait}]\ninitialise: [Pose]\n");
+  EXPECT_EQ(r.state, MissionState::Rejected);
+  EXPECT_NE(r.diagnostics_text.find("cannot initialise 'Pose'"), std::string::npos) << r.diagnostics_text;
+  // Takes an id of the executive's own.
+  r = rig.exec->submitNetwork("id", "version: 1\ninstances: [{behaviour: Wait, id: executive/Wander}]\n");
+  EXPECT_EQ(r.state, MissionState::Rejected);
+  rig.step();
+  EXPECT_EQ(rig.exec->report().name, "long");
+  EXPECT_EQ(rig.exec->report().state, MissionState::Running);
+  // A mission replaces a network as it would a mission.
+  r = rig.exec->submitNetwork("net", "version: 1\ninstances: [{behaviour: Wait, reactive: false, "
+                                     "start: immediate, arguments: {duration: 30}}]\n");
+  ASSERT_EQ(r.state, MissionState::Running) << r.diagnostics_text;
+  rig.run(0.1);
+  ASSERT_EQ(rig.exec->submit("after", "start wait (1) end").state, MissionState::Running);
+  bool preempted = false;
+  for (const auto& a : rig.announced)
+    preempted = preempted || (a.name == "net" && a.state == MissionState::Preempted);
+  EXPECT_TRUE(preempted);
+}
+
+// Figure 11 names Collide, which the executive runs already (5.3): its own
+// instance serves, and a warning says so.
+TEST(Executive, ANetworkNamingASupportingBehaviourSharesTheExecutivesInstance) {
+  Rig rig;
+  const size_t before = rig.exec->network().instances().size();
+  MissionReport r = rig.exec->submitNetwork(
+      "", "version: 1\nname: n\ninstances: [{behaviour: Collide}, {behaviour: Wait, id: w}]\n");
+  ASSERT_EQ(r.state, MissionState::Running) << r.diagnostics_text;
+  EXPECT_EQ(r.instances_total, 1u);
+  EXPECT_EQ(rig.exec->network().instances().size(), before + 1);
+  EXPECT_EQ(rig.exec->network().instancesOf("Collide").size(), 1u);
+  ASSERT_EQ(r.diagnostics.size(), 1u);
+  EXPECT_EQ(r.diagnostics[0].severity, Severity::Warning);
+  EXPECT_NE(r.diagnostics[0].message.find("'executive/Collide'"), std::string::npos)
+      << r.diagnostics[0].message;
+  // Without `until` it runs until replaced or cancelled.
+  rig.run(2.0);
+  EXPECT_EQ(rig.exec->report().state, MissionState::Running);
+  rig.exec->cancel(MissionState::Preempted, "enough");
+  EXPECT_EQ(rig.exec->report().state, MissionState::Preempted);
+}
+
 }  // namespace
 
 #include "sstar_mission/watchdog.h"

@@ -279,6 +279,36 @@ TEST(Missionc, DotOutputsRenderWithGraphviz) {
   }
 }
 
+// The network files of networks/ (figures 10 and 11): checked against the
+// robot, drawn as the figure (behaviours, the representations they read and
+// write, trigger arrows), and rendered.
+TEST(Missionc, NetworkFilesCheckAndDraw) {
+  for (const char* name : {"target_tracking_fig10", "target_tracking_fig11"}) {
+    const std::string f = std::string(SSTAR_MISSION_DIR) + "/networks/" + name + ".network.yaml";
+    SCOPED_TRACE(f);
+    Result r = missionc({"check", "--robot", "--network", f});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    r = missionc({"net", "--dot", "--robot", "--network", f});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string& d = r.out;
+    EXPECT_NE(d.find("label=\"SelectCurrentTarget\\nSelectCurrentTarget\""), std::string::npos) << d;
+    EXPECT_NE(d.find("label=\"CurrentTarget\""), std::string::npos);
+    EXPECT_NE(d.find("label=\"TargetList\""), std::string::npos);
+    EXPECT_NE(d.find("style=bold"), std::string::npos);  // triggers
+    EXPECT_EQ(d.find("label=\"S\""), std::string::npos);  // no Start: nothing is sequenced
+    if (haveDot()) EXPECT_EQ(renderSvg(d), "");
+  }
+  // Errors point into the file; 'ir' does not apply.
+  const TempDir dir;
+  writeAll(dir.file("bad.network.yaml"), "version: 1\ninstances: [{behaviour: Wiat}]\n");
+  Result r = missionc({"check", "--robot", "--network", dir.file("bad.network.yaml")});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("bad.network.yaml:2:25: error: unknown behaviour 'Wiat'"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(missionc({"ir", "--json", "--robot", "--network", dir.file("bad.network.yaml")}).status, 2);
+}
+
 TEST(Missionc, NetDotDrawsTheFigure13Conventions) {
   const std::string f = mission("tracking_5_5_3_symbols.sstar");
   Result r = missionc(with(with({"net", "--dot"}, catalogFor(f)), {f}));

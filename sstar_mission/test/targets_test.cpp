@@ -5,10 +5,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include <opencv2/imgproc.hpp>
 
+#include <fstream>
+#include <sstream>
+
+#include "sstar_core/trace.h"
 #include "sstar_mission/compile.h"
+#include "sstar_mission/network_file.h"
 #include "sstar_mission/robot.h"
 #include "sstar_mission/targets.h"
 
@@ -35,6 +41,7 @@ struct FakeField {
     o.clock = clock;
     o.registry = &registry;
     o.workers = 2;
+    o.trace = &trace;
     net = std::make_unique<Network>(o);
     reps = addRobotRepresentations(*net);
     std::vector<TargetSpec> specs;
@@ -133,6 +140,7 @@ struct FakeField {
 
   BehaviourRegistry registry;
   std::shared_ptr<ManualClock> clock = std::make_shared<ManualClock>();
+  TraceBuffer trace;  // before the network, which records into it
   std::unique_ptr<Network> net;
   RobotRepresentations reps;
   TargetRepresentations targets;
@@ -394,6 +402,72 @@ TEST(Targets, AvoidObstaclesInhibitsGoToTarget) {
 
 // The symbols: RED_TARGET is the list's field "red", and the compiler
 // checks missions that name targets against them.
+// Thesis figure 10 from its network file (networks/), no mission: the
+// instances chain through the representations they write, for every target
+// of the list, each in the figure's order.
+TEST(Targets, TheFigure10NetworkAnalysesEveryTargetInTurn) {
+  FakeField f({red(5.0, 1.5), blue(4.0, -2.0)});
+  mission::Catalog catalog = mission::Catalog::fromRegistry(f.registry);
+  addRobotToCatalog(catalog);
+  addTargetsToCatalog(catalog, {red(0, 0).spec, blue(0, 0).spec});
+  std::ifstream in(SSTAR_MISSION_DIR "/networks/target_tracking_fig10.network.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  mission::SourceFile src("fig10", text.str());
+  mission::Diagnostics diags(src);
+  mission::NetworkFile nf;
+  ASSERT_TRUE(mission::loadNetworkFile(src, catalog, nf, diags)) << diags.rendered();
+  f.add("LookForTargets");  // the executive's supporting behaviour
+  f.net->activate(*f.net->instance("LookForTargets"));
+  const mission::Instantiated made = mission::instantiate(nf.plan, *f.net, f.net->addGroup());
+  ASSERT_EQ(made.instances.size(), 5u);
+  f.net->start();  // arms them
+  for (auto* i : made.instances) EXPECT_EQ(i->state(), BehaviourState::Active) << i->id();
+  // Nothing starts before the list changes.
+  for (int k = 0; k < 20; ++k) f.step();
+  for (auto* i : made.instances) EXPECT_EQ(i->state(), BehaviourState::Active) << i->id();
+  f.trace.drain();
+  f.targets.current->set(CurrentTarget{}, "test", f.clock->now());
+  TargetList fresh = f.targets.list->get();
+  f.targets.list->set(fresh, "test", f.clock->now());
+  auto until = mission::toPredicate(*nf.until, *f.net, "until");
+  double t = 0;
+  for (; t < 150 && !until->evaluate().holds; t += 0.02) f.step();
+  ASSERT_TRUE(until->evaluate().holds) << "not every target was analysed in 150 s";
+  EXPECT_EQ(f.targets.list->get().analysed(), 2u);
+  f.step();
+  EXPECT_EQ(f.targets.current->get().name, "");  // UpdateTargetList was done with the last
+
+  // The starts, in the order they happened.
+  std::vector<std::string> starts;
+  for (const TraceRecord& r : f.trace.drain()) {
+    if (r.kind == TraceEvent::Kind::Transition && r.to == BehaviourState::Running &&
+        r.from == BehaviourState::Active && r.instance != "LookForTargets")
+      starts.push_back(r.instance);
+  }
+  // Per target: Select, Scan, then Track and GoTo (in either order: Track
+  // starts on the change of the current target, GoTo on the next frame),
+  // then Update.
+  ASSERT_EQ(starts.size(), 10u) << ::testing::PrintToString(starts);
+  for (size_t k = 0; k < 2; ++k) {
+    const auto* at = &starts[5 * k];
+    EXPECT_EQ(at[0], "SelectCurrentTarget");
+    EXPECT_EQ(at[1], "ScanForTarget");
+    EXPECT_EQ(std::set<std::string>({at[2], at[3]}),
+              std::set<std::string>({"TrackTarget", "GoToTarget"}));
+    EXPECT_EQ(at[4], "UpdateTargetList");
+  }
+  // Each where the world puts it.
+  const TargetList list = f.targets.list->get();
+  EXPECT_NEAR(list.find("red")->x, 5.0, 0.4);
+  EXPECT_NEAR(list.find("red")->y, 1.5, 0.4);
+  EXPECT_NEAR(list.find("blue")->x, 4.0, 0.4);
+  EXPECT_NEAR(list.find("blue")->y, -2.0, 0.4);
+  // Armed again, and nothing drives.
+  for (auto* i : made.instances) EXPECT_EQ(i->state(), BehaviourState::Active) << i->id();
+  EXPECT_EQ(f.reps.locomotor->get().speed, 0.0);
+}
+
 TEST(Targets, TheCatalogHasATargetSymbolPerTarget) {
   BehaviourRegistry registry;
   registerRobotBehaviours(registry);

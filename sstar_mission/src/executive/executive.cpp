@@ -273,8 +273,8 @@ MissionReport Executive::submitNetwork(const std::string& name, const std::strin
   }
   nf.plan.instances = std::move(kept);
   if (!buildable(nf.plan, nullptr, diags)) return rejected(name, source, diags);
-  return launch(name.empty() ? nf.name : name, source, diags, std::move(nf.plan), ir::Graph{},
-                &nf);
+  const std::string shown_name = !name.empty() ? name : !nf.name.empty() ? nf.name : shown;
+  return launch(shown_name, source, diags, std::move(nf.plan), ir::Graph{}, &nf);
 }
 
 bool Executive::buildable(const NetworkPlan& plan, const ir::Graph* graph, Diagnostics& diags) {
@@ -387,6 +387,11 @@ MissionReport Executive::launch(const std::string& name, const SourceFile& sourc
   announce();
   if (made.start != nullptr) net_->activate(*made.start);
   if (network != nullptr) {
+    // Every instance is armed as the network starts: the reactive ones by
+    // start() above, the others once here.
+    for (BehaviourInstance* inst : made.instances) {
+      if (inst->status().lifecycle == BehaviourState::Dormant) net_->activate(*inst);
+    }
     // Written afresh once the instances are armed: their daemons see it.
     const Time now = net_->clock().now();
     // The current target first: SelectCurrentTarget starts on the list's

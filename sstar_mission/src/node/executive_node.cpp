@@ -280,6 +280,7 @@ class ExecutiveNode {
     for (auto* inst : exec_->supporting()) dirty_status_.insert(inst->id());
 
     mission_sub_ = nh_.subscribe("mission", 10, &ExecutiveNode::onMissionText, this);
+    network_sub_ = nh_.subscribe("network", 10, &ExecutiveNode::onNetworkText, this);
     action_.registerGoalCallback([this] { onGoal(); });
     action_.registerPreemptCallback([this] { onPreempt(); });
     action_.start();
@@ -298,12 +299,22 @@ class ExecutiveNode {
     });
     publishStatus(true);
 
-    std::string mission_file;
+    // A mission file or a network file (docs/network_file.md) to run at start.
+    std::string mission_file, network_file;
     pnh_.param<std::string>("mission_file", mission_file, "");
+    pnh_.param<std::string>("network_file", network_file, "");
+    const bool network = !network_file.empty();
+    if (network && !mission_file.empty()) {
+      ROS_ERROR("both ~mission_file and ~network_file are set; running neither");
+      mission_file.clear();
+    } else if (network) {
+      mission_file = network_file;
+    }
     if (!mission_file.empty()) {
       std::ifstream in(mission_file, std::ios::binary);
       if (!in) {
-        ROS_ERROR("cannot read ~mission_file '%s'", mission_file.c_str());
+        ROS_ERROR("cannot read ~%s '%s'", network ? "network_file" : "mission_file",
+                  mission_file.c_str());
       } else {
         std::stringstream text;
         text << in.rdbuf();
@@ -312,13 +323,13 @@ class ExecutiveNode {
         // before the robot subscribed would be lost), or after 10 s anyway.
         const ros::WallTime since = ros::WallTime::now();
         start_timer_ = nh_.createWallTimer(
-            ros::WallDuration(0.05), [this, name, text = text.str(), mission_file, since](
-                                         const ros::WallTimerEvent&) {
+            ros::WallDuration(0.05), [this, name, text = text.str(), mission_file, since,
+                                      network](const ros::WallTimerEvent&) {
               const bool heard = actuatorsConnected();
               if (!heard && ros::WallTime::now() - since < ros::WallDuration(10.0)) return;
               if (!heard) ROS_WARN("starting %s although an actuator has no subscriber", name.c_str());
               start_timer_.stop();
-              submit(name, text, mission_file, false, false);
+              submit(network ? "" : name, text, mission_file, false, false, network);
             });
       }
     }
@@ -1020,12 +1031,17 @@ class ExecutiveNode {
     submit("mission " + std::to_string(topic_missions_), m.data, "mission", false, false);
   }
 
+  void onNetworkText(const std_msgs::String& m) {
+    ++topic_networks_;
+    submit("", m.data, "network " + std::to_string(topic_networks_), false, false, true);
+  }
+
   MissionReport submit(const std::string& name, const std::string& text, const std::string& file,
-                       bool keep_pseudo, bool from_action) {
-    // A goal whose mission is replaced ends preempted.
+                       bool keep_pseudo, bool from_action, bool network = false) {
     // An action goal whose mission this replaces ends (onMission sees its
     // mission preempted).
-    const MissionReport r = exec_->submit(name, text, file, keep_pseudo);
+    const MissionReport r =
+        network ? exec_->submitNetwork(name, text, file) : exec_->submit(name, text, file, keep_pseudo);
     if (r.state == MissionState::Rejected) return r;
     if (from_action) action_mission_ = r.mission_id;
     refreshMirrors();
@@ -1332,7 +1348,7 @@ class ExecutiveNode {
   std::unique_ptr<Executive> exec_;
   bool live_ = false;  ///< exec_ is built and not being destroyed
 
-  ros::Subscriber clock_sub_, mission_sub_;
+  ros::Subscriber clock_sub_, mission_sub_, network_sub_;
   std::vector<ros::Subscriber> subs_;
   ros::WallTimer start_timer_, poll_timer_, flush_timer_, watchdog_timer_;
   std::vector<ros::Timer> timers_;
@@ -1389,6 +1405,7 @@ class ExecutiveNode {
   bool markers_dirty_ = true;
   uint64_t trace_seq_ = 0;
   uint64_t topic_missions_ = 0;
+  uint64_t topic_networks_ = 0;
   uint64_t action_mission_ = 0;
   MissionReport last_status_;
 };

@@ -545,7 +545,9 @@ class TrackTarget final : public PureBehaviour {
   /// not yet analysed.
   bool relevant(const CycleContext& ctx) override {
     const std::optional<CurrentTarget> c = currentOf(ctx, kTargetIn);
-    return start_.relevant(!c || (!c->name.empty() && c->acquired && !c->analysed));
+    return start_.relevant(
+        !c || (!c->name.empty() && c->acquired &&
+               !analysedTarget(ctx.get<TargetList>(kListIn), *c, c->name)));
   }
   void onEnd(CycleContext&, EndReason) override { start_.ended(); }
   CycleResult cycle(CycleContext& ctx) override {
@@ -672,8 +674,15 @@ class GoToTarget final : public PureBehaviour {
           t->y = s->y;
         }
       }
-      makeCurrent(ctx, kCurrentOut, name_, true);
-      ctx.write<CurrentTarget>(kCurrentOut)->analysed = true;
+      {
+        // One write: between an "acquired" and an "analysed" write, a
+        // TrackTarget armed on a trigger would see it acquired, not yet
+        // analysed, and start again.
+        auto c = ctx.write<CurrentTarget>(kCurrentOut);
+        c->name = name_;
+        c->acquired = true;
+        c->analysed = true;
+      }
       return CycleResult::Succeeded;  // the runtime then retracts the (zero) contribution
     }
     const double err = s->bearing;

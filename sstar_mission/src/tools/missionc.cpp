@@ -27,6 +27,7 @@
 #include "sstar_mission/diagnostics.h"
 #include "sstar_mission/ir.h"
 #include "sstar_mission/netplan.h"
+#include "sstar_mission/network_file.h"
 #include "sstar_mission/landmarks.h"
 #include "sstar_mission/mapping.h"
 #include "sstar_mission/robot.h"
@@ -66,6 +67,9 @@ options:
   --robot                 the standard robot's behaviours, representations and
                           symbols, as the executive node knows them
                           (docs/executive.md); read before any manifest
+  --network               FILE is a network file (docs/network_file.md), not a
+                          mission: 'check' reads it against the catalog, 'net
+                          --dot' draws it ('ir' and --optimise do not apply)
   --stats                 print sizes and the time of each phase on stderr
   --max-nodes N           the most nodes inlining may produce (default 4000000)
   -h, --help              print this help and exit
@@ -96,6 +100,7 @@ struct Options {
   bool optimise = false;
   bool stats = false;
   bool robot = false;
+  bool network = false;
   std::vector<std::string> manifests;
   std::vector<std::string> symbols;
   std::optional<uint64_t> max_nodes;
@@ -167,6 +172,9 @@ Options parseArguments(int argc, char** argv) {
     } else if (name == "--robot") {
       flag();
       o.robot = true;
+    } else if (name == "--network") {
+      flag();
+      o.network = true;
     } else if (name == "--manifest") {
       o.manifests.push_back(value());
       if (o.manifests.back().empty()) usageError("option '--manifest' needs a file name");
@@ -211,6 +219,8 @@ Options parseArguments(int argc, char** argv) {
       break;
   }
   if (o.optimise && o.command != Command::Net) usageError("--optimise applies to 'net' only");
+  if (o.network && o.command == Command::Ir) usageError("a network file has no intermediate graph: use 'check' or 'net'");
+  if (o.network && o.optimise) usageError("--optimise does not apply to a network file (it has no pseudo-behaviours)");
   if (!file) usageError("missing mission file (a path, or '-' for standard input)");
   o.file = *file;
   return o;
@@ -339,6 +349,21 @@ int run(const Options& o) {
 
   const SourceFile source(o.file == "-" ? "<stdin>" : o.file, std::move(mission_text));
   Diagnostics diags(source);
+  if (o.network) {
+    sstar::mission::NetworkFile nf;
+    const bool ok = sstar::mission::loadNetworkFile(source, catalog, nf, diags);
+    diags.render(std::cerr);
+    std::cerr.flush();
+    if (!ok) return 1;
+    if (o.command == Command::Check) return 0;
+    sstar::mission::writeNetworkDot(std::cout, nf.plan, catalog);
+    std::cout.flush();
+    if (!std::cout) {
+      std::cerr << kProgram << ": cannot write the output\n";
+      return 1;
+    }
+    return 0;
+  }
   CompileResult result = sstar::mission::compileMission(source, catalog, diags, copts);
   diags.render(std::cerr);
   std::cerr.flush();

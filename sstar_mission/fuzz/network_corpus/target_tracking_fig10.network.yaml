@@ -1,0 +1,33 @@
+# Thesis 5.5.1, figure 10: behaviour-based target tracking, a network written
+# by hand (no mission, no compiler). Every instance is armed when the network
+# starts and starts on the first relevant change of what it watches; once it
+# ends it is armed again, so the behaviours chain through the
+# representations they write:
+#
+#   TargetList changes, no current target -> SelectCurrentTarget: the head
+#     of the list becomes the CurrentTarget
+#   a frame, the current target not acquired -> ScanForTarget: turns the
+#     mast until it is centred, marks it acquired
+#   the current target acquired -> TrackTarget (the mast keeps it centred)
+#     and GoToTarget (drives to it, marks it analysed within 1 m)
+#   the current target analysed -> UpdateTargetList: ticks it off, clears
+#     the current target, writes the list -> SelectCurrentTarget again
+#
+# The network has done its work when every target of the list is analysed.
+# Run it with `roslaunch sstar_launch mission.launch network:=<this file>`
+# (world open_field) or publish it on /<rover>/network; the format is in
+# docs/network_file.md.
+version: 1
+name: target_tracking_fig10
+description: Thesis figure 10, behaviour-based target tracking and analysis.
+instances:
+  - behaviour: SelectCurrentTarget
+  - behaviour: ScanForTarget
+  - behaviour: TrackTarget
+  - behaviour: GoToTarget
+    arguments: {distance: 1.0}
+  - behaviour: UpdateTargetList
+# Written afresh when the network starts (the current target first): the
+# list's change is what starts SelectCurrentTarget.
+initialise: [CurrentTarget, TargetList]
+until: TargetList.analysed == TargetList.count
