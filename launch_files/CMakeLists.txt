@@ -12,7 +12,7 @@ install(FILES sim.launch mission.launch record.launch view_bag.launch demo.launc
 catkin_install_python(PROGRAMS scripts/sstar_demo
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
-install(DIRECTORY rviz config
+install(DIRECTORY rviz config examples
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
@@ -26,6 +26,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(mission.launch)
   roslaunch_add_file_check(demo.launch out:=/tmp)
   roslaunch_add_file_check(view_bag.launch bag:=/dev/null)
+  roslaunch_add_file_check(examples)
   add_rostest(test/sim_node.test)
   add_rostest(test/stereo.test)
   add_rostest(test/multi_rover.test)

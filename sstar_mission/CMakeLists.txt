@@ -80,6 +80,10 @@ install(TARGETS sstar_mission_compiler sstar_mission_robot sstar_mission_executi
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
+# The thesis's missions and network files (sstar_launch's examples run them).
+install(DIRECTORY missions networks
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
 # The picture tools (docs/trace.md, docs/missionc.md): a trace's timeline,
 # and a mission's graph and network as pictures (Python, matplotlib, dot).
 catkin_install_python(PROGRAMS scripts/sstar_timeline scripts/sstar_pictures
