@@ -112,7 +112,7 @@ FUZZ_SOURCES := $(wildcard sstar_mission/src/compiler/*.cpp) $(wildcard sstar_co
 FUZZ_OBJECTS := $(patsubst %.cpp,$(FUZZ_DIR)/obj/%.o,$(FUZZ_SOURCES))
 FUZZ_CXX := clang++ -std=c++17 -g -O1 -fsanitize=fuzzer,address,undefined \
   -fno-sanitize-recover=undefined
-$(FUZZ_DIR)/obj/%.o: %.cpp $(wildcard sstar_mission/include/sstar_mission/*.h) \
+$(FUZZ_DIR)/obj/%.o: %.cpp $(wildcard sstar_mission/include/sstar_mission/*.h) $(wildcard sstar_mission/fuzz/*.h) \
     $(wildcard sstar_core/include/sstar_core/*.h) $(wildcard sstar_core/src/*.h)
 	@mkdir -p $(dir $@)
 	$(FUZZ_CXX) -Isstar_mission/include -Isstar_core/include -Isstar_core/src \

@@ -22,6 +22,7 @@
 #include <sstream>
 #include <string>
 
+#include "fuzz_catalog.h"
 #include "sstar_mission/compile.h"
 #include "sstar_mission/netplan.h"
 
@@ -31,28 +32,10 @@ using namespace sstar::mission;
 
 Catalog* catalog = nullptr;
 
-void load(const std::string& path, bool manifest) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  SourceFile f(path, ss.str());
-  Diagnostics d(f);
-  bool ok = manifest ? loadManifestFile(f, *catalog, d) : loadSymbolFile(f, *catalog, d);
-  if (!ok) {
-    d.render(std::cerr);
-    std::abort();
-  }
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  catalog = new Catalog;
-  const std::string dir = SSTAR_MISSION_DIR "/missions/";
-  load(dir + "thesis.manifest.yaml", true);
-  load(dir + "figure9.manifest.yaml", true);
-  load(dir + "thesis.symbols.yaml", false);
-  load(dir + "figure9.symbols.yaml", false);
+  catalog = sstar::mission::fuzz::thesisCatalog(/*with_figure9=*/true);
   return 0;
 }
 

@@ -8,15 +8,15 @@
 //    manifest parameter, a sorted list of the representations it names, and
 //    an `until` whose text the expression printer can write; its network
 //    draws.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <fstream>
-#include <iostream>
 #include <set>
 #include <sstream>
 #include <string>
 
+#include "fuzz_catalog.h"
 #include "sstar_mission/network_file.h"
 
 namespace {
@@ -25,26 +25,10 @@ using namespace sstar::mission;
 
 Catalog* catalog = nullptr;
 
-void load(const std::string& path, bool manifest) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  SourceFile f(path, ss.str());
-  Diagnostics d(f);
-  bool ok = manifest ? loadManifestFile(f, *catalog, d) : loadSymbolFile(f, *catalog, d);
-  if (!ok) {
-    d.render(std::cerr);
-    std::abort();
-  }
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  catalog = new Catalog;
-  const std::string dir = SSTAR_MISSION_DIR "/missions/";
-  load(dir + "thesis.manifest.yaml", true);
-  load(dir + "thesis.symbols.yaml", false);
+  catalog = sstar::mission::fuzz::thesisCatalog(/*with_figure9=*/false);
   return 0;
 }
 
