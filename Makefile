@@ -27,6 +27,11 @@ ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-
 # it exists then; on a fresh clone it does not yet, and the rostests' Python
 # nodes could not import the generated messages. So it is made first.
 CATKIN_MAKE := mkdir -p $(ROOT)/devel/lib/python3/dist-packages && catkin_make -C $(ROOT) --source src -j$(JOBS)
+# The tests run one at a time: each rostest runs the simulator at real-time
+# factor 3 with the executive beside it, which takes this machine's two
+# cores; two at once (make -j2 runs them side by side) fall behind simulated
+# time and fail on timing.
+CATKIN_MAKE_SERIAL := mkdir -p $(ROOT)/devel/lib/python3/dist-packages && catkin_make -C $(ROOT) --source src -j1
 PACKAGES := sstar_msgs sstar_core sstar_mission sstar_sim sstar_vision launch_files urdf
 
 .PHONY: all deps build demo test lint bench asan fuzz clean
@@ -57,7 +62,7 @@ test:
 	$(CATKIN_MAKE) $(CATKIN_ARGS)
 	$(CATKIN_MAKE) $(CATKIN_ARGS) tests
 	rm -rf build/test_results
-	-$(CATKIN_MAKE) $(CATKIN_ARGS) run_tests
+	-$(CATKIN_MAKE_SERIAL) $(CATKIN_ARGS) run_tests
 	catkin_test_results --verbose build/test_results
 	$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=20
 
