@@ -26,6 +26,10 @@
 // the warm figures, and the cold ones are printed next to them with their own
 // verdict. The exit status is 0 either way (a noisy VM must not break make
 // bench), so read the table.
+//
+// `sstar_mission_bench N` stops at N occurrences; `sstar_mission_bench
+// --profile-compile N` only compiles the N-occurrence mission, 20 times, and
+// prints the best MB/s: what to run under `perf record`.
 #include <malloc.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -308,6 +312,24 @@ Summary summarise(const std::vector<Row>& rows, bool warm) {
 
 int main(int argc, char** argv) {
   size_t largest = 1000000;
+  if (argc > 2 && std::strcmp(argv[1], "--profile-compile") == 0) {
+    // For a profiler (perf record): only compiles, 20 times, of one size.
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+    World world;
+    const std::string text = generate(std::strtoul(argv[2], nullptr, 10));
+    double best = 1e30;
+    for (int r = 0; r < 20; ++r) {
+      SourceFile source("bench.sstar", text);
+      Diagnostics diags(source);
+      auto t0 = Clock::now();
+      CompileResult c = compileMission(source, world.catalog, diags);
+      best = std::min(best, secondsSince(t0));
+      if (!c.ok) return 1;
+    }
+    std::printf("%.1f MB/s (best of 20)\n", text.size() / best / 1e6);
+    return 0;
+  }
   if (argc > 1) largest = std::strtoul(argv[1], nullptr, 10);
   // Measured before the heap is set up to keep its pages (see the top).
   const double touch_gbs = firstTouchGBs();
