@@ -50,7 +50,9 @@ class BumpAndTurnTest(unittest.TestCase):
                          lambda m: truth.append((m.header.stamp.to_sec(), m.pose.pose.position.x,
                                                  m.pose.pose.position.y)), queue_size=100)
         pub = rospy.Publisher("/%s/mission" % ns, String, queue_size=1, latch=True)
-        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0 and truth and
+        # The bumpers heard too before the mission goes: in the kerbs world the
+        # first press comes three seconds in.
+        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0 and truth and bumpers and
                                  trace_sub.get_num_connections() > 0 and
                                  status_sub.get_num_connections() > 0))
         with open(rospy.get_param("~mission_file")) as f:

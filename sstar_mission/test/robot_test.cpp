@@ -150,6 +150,40 @@ TEST(Robot, CollideTakesOverFromMoveForwardWhichResumesAndFinishes) {
   EXPECT_GT(std::hypot(p.x, p.y), 1.95);
 }
 
+// Collide clears the obstacle by what the bumpers say: a rear press drives it
+// forward, a left press turns it right; still pressed at the end of a round
+// (a bumper that stays pressed makes no new trigger), it goes round again,
+// at most three times.
+TEST(Robot, CollideEvadesByThePressedBumpersUntilClear) {
+  FakeRover r;
+  auto& collide = r.add("Collide");
+  r.net->start();
+  r.reps.collision->set(Contact{true, 1, {"bumper_rear"}}, "world", r.clock->now());
+  r.step();
+  ASSERT_EQ(collide.state(), BehaviourState::Running);
+  EXPECT_GT(r.reps.locomotor->get().speed, 0.0);  // away from what is behind
+  r.reps.collision->set(Contact{true, 1, {"bumper_left"}}, "world", r.clock->now());
+  // Still pressed after the first round (0.8 s back, at most 2 s turning):
+  // the second round backs away from the left bumper's obstacle and turns right.
+  bool backed = false, turned_right = false, turned_left = false;
+  for (int i = 0; i < 1000 && collide.status().lifecycle == BehaviourState::Running; ++i) {
+    r.step();
+    const auto v = r.reps.locomotor->get();
+    if (r.clock->now() > seconds(3.0)) {
+      backed = backed || v.speed < 0;
+      turned_right = turned_right || v.turn_rate < 0;
+      turned_left = turned_left || v.turn_rate > 0;
+    }
+  }
+  EXPECT_TRUE(backed);
+  EXPECT_TRUE(turned_right);
+  EXPECT_FALSE(turned_left);
+  // Three rounds at most while it stays pressed: it ended (and is armed again).
+  EXPECT_EQ(collide.state(), BehaviourState::Active);
+  EXPECT_GE(toSeconds(r.clock->now()), 3 * 0.8 + 3 * 0.6 - 0.1);
+  EXPECT_LE(toSeconds(r.clock->now()), 3 * (0.8 + 2.0) + 0.2);
+}
+
 TEST(Robot, ReleasingTheBumperDoesNotStartCollide) {
   FakeRover r;
   auto& collide = r.add("Collide");

@@ -4,6 +4,7 @@
 // inhibited (a reflex that inhibits it takes over the wheels, and the rover
 // stops when nothing drives it).
 #include <atomic>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -367,7 +368,14 @@ class TurnCamera final : public MastMove {
 };
 
 /// Figure 8's reflex: triggered by a bumper press, inhibits whatever drives
-/// forward, backs away, turns a random angle, then ends.
+/// forward, and clears the obstacle by what the pressed bumpers say (5.5.2:
+/// "based on the particular collision sensors that have been activated, a
+/// series of evasive motions"): backs away (drives forward if only a rear
+/// bumper is pressed), then turns away from a pressed side bumper (a random
+/// side and angle otherwise). Still touching something then, it goes round
+/// again, up to kRounds times; then it ends. A bumper that stays pressed
+/// makes no new trigger, so ending while still touching would leave Wander
+/// pushing into what it cannot see (a kerb under the sonar) for good.
 class Collide final : public PureBehaviour {
  public:
   enum In { kCollision };
@@ -375,10 +383,11 @@ class Collide final : public PureBehaviour {
   static constexpr double kBackSpeed = 0.2;  // m/s
   static constexpr double kBackTime = 0.8;   // s
   static constexpr double kTurnRate = 0.8;   // rad/s
+  static constexpr int kRounds = 3;
   static BehaviourManifest manifest() {
     BehaviourManifest m;
     m.name = "Collide";
-    m.description = "Back away from what the bumper touched and turn a random angle";
+    m.description = "Back away from what the bumper touched and turn away from it";
     m.inputs = {slot("collision", "CollisionSensor", kCollisionSensor, true, "The bumpers")};
     m.outputs = {locomotorOut()};
     m.incompatible = {"Wander", "MoveForward", "Turn", "DriveDistance", "TurnAngle",
@@ -395,16 +404,19 @@ class Collide final : public PureBehaviour {
     return !ctx.triggered(kCollision) || ctx.get<Contact>(kCollision).contact;
   }
   CycleResult cycle(CycleContext& ctx) override {
+    const Contact c = ctx.get<Contact>(kCollision);
     if (ctx.firstCycle()) {
-      start_ = ctx.now();
-      turn_time_ = std::uniform_real_distribution<double>(0.6, 2.0)(rng_);
-      sign_ = std::bernoulli_distribution(0.5)(rng_) ? 1.0 : -1.0;
+      round_ = 0;
+      plan(ctx.now(), c);
     }
     const double t = toSeconds(ctx.now() - start_);
     if (t < kBackTime) {
-      ctx.contribute(kLocomotorOut, Velocity{-kBackSpeed, 0.0});
+      ctx.contribute(kLocomotorOut, Velocity{back_, 0.0});
     } else if (t < kBackTime + turn_time_) {
       ctx.contribute(kLocomotorOut, Velocity{0.0, sign_ * kTurnRate});
+    } else if (c.contact && ++round_ < kRounds) {
+      plan(ctx.now(), c);  // still touching: again, by what is pressed now
+      ctx.contribute(kLocomotorOut, Velocity{back_, 0.0});
     } else {
       return CycleResult::Succeeded;
     }
@@ -412,9 +424,27 @@ class Collide final : public PureBehaviour {
   }
 
  private:
+  static bool has(const Contact& c, const char* part) {
+    return std::any_of(c.pressed.begin(), c.pressed.end(),
+                       [&](const std::string& n) { return n.find(part) != std::string::npos; });
+  }
+  /// One round: which way to back off and to turn, by the pressed bumpers
+  /// (by name: "front", "rear", "left", "right"; any other, as a front one).
+  void plan(Time now, const Contact& c) {
+    start_ = now;
+    const bool rear = has(c, "rear");
+    const bool ahead = has(c, "front") || !(rear || has(c, "left") || has(c, "right"));
+    back_ = rear && !ahead ? kBackSpeed : -kBackSpeed;
+    turn_time_ = std::uniform_real_distribution<double>(0.6, 2.0)(rng_);
+    const bool random_side = std::bernoulli_distribution(0.5)(rng_);
+    const bool left = has(c, "left"), right = has(c, "right");
+    sign_ = left != right ? (left ? -1.0 : 1.0) : (random_side ? 1.0 : -1.0);
+  }
+
   std::minstd_rand rng_;
   Time start_{0};
-  double turn_time_ = 1, sign_ = 1;
+  int round_ = 0;
+  double back_ = -kBackSpeed, turn_time_ = 1, sign_ = 1;
 };
 
 /// The default behaviour: drive forward, veering away from obstacles ahead.
