@@ -6,7 +6,8 @@
 set -euo pipefail
 export PATH="/usr/sbin:/usr/bin:/sbin:/bin:${PATH}"
 
-build=(build-essential cmake catkin python3-catkin-pkg python3-empy ros-core-dev
+# rosbash has rosrun (README, tests); ros-core-dev only recommends it.
+build=(build-essential cmake catkin python3-catkin-pkg python3-empy ros-core-dev rosbash python3-roslaunch
        ros-message-generation ros-message-runtime
        ros-std-msgs libstd-msgs-dev ros-geometry-msgs libgeometry-msgs-dev
        ros-actionlib-msgs libactionlib-msgs-dev python3-actionlib-msgs
