@@ -29,7 +29,8 @@
 //
 // `sstar_mission_bench N` stops at N occurrences; `sstar_mission_bench
 // --profile-compile N` only compiles the N-occurrence mission, 20 times, and
-// prints the best MB/s: what to run under `perf record`.
+// prints the best MB/s: what to run under `perf record`; `--profile-network
+// N` does the same for network construction (plan and instantiate, 10 times).
 #include <malloc.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -199,6 +200,20 @@ struct Row {
   double buildOccs(bool warm) const { return occurrences / (warm ? build.warm : build.cold); }
 };
 
+sstar::NetworkOptions networkOptions(World& world) {
+  sstar::NetworkOptions o;
+  o.clock = std::make_shared<sstar::ManualClock>();
+  o.registry = &world.registry;
+  o.workers = 1;
+  return o;
+}
+/// The representations the generated missions read.
+void addRepresentations(sstar::Network& net) {
+  net.add<Landmark>("A");
+  net.add<Landmark>("B");
+  net.add<double>("Level", 0);
+}
+
 Row measure(World& world, size_t occurrences) {
   Row row;
   row.occurrences = occurrences;
@@ -256,14 +271,8 @@ Row measure(World& world, size_t occurrences) {
 
   // Network construction: plan, then instances and rules in a real network.
   for (int r = 0; r < reps; ++r) {
-    sstar::NetworkOptions o;
-    o.clock = std::make_shared<sstar::ManualClock>();
-    o.registry = &world.registry;
-    o.workers = 1;
-    auto net = std::make_unique<sstar::Network>(o);
-    net->add<Landmark>("A");
-    net->add<Landmark>("B");
-    net->add<double>("Level", 0);
+    auto net = std::make_unique<sstar::Network>(networkOptions(world));
+    addRepresentations(*net);
     auto t0 = Clock::now();
     NetworkPlan plan = planNetwork(kept.graph, world.catalog);
     double planned = secondsSince(t0);
@@ -328,6 +337,28 @@ int main(int argc, char** argv) {
       if (!c.ok) return 1;
     }
     std::printf("%.1f MB/s (best of 20)\n", text.size() / best / 1e6);
+    return 0;
+  }
+  if (argc > 2 && std::strcmp(argv[1], "--profile-network") == 0) {
+    // The same for network construction: compiles once, then plans and
+    // instantiates 10 times.
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+    World world;
+    const size_t occurrences = std::strtoul(argv[2], nullptr, 10);
+    SourceFile source("bench.sstar", generate(occurrences));
+    Diagnostics diags(source);
+    CompileResult c = compileMission(source, world.catalog, diags);
+    if (!c.ok) return 1;
+    double best = 1e30;
+    for (int r = 0; r < 10; ++r) {
+      sstar::Network net(networkOptions(world));
+      addRepresentations(net);
+      auto t0 = Clock::now();
+      instantiate(planNetwork(c.graph, world.catalog), net);
+      best = std::min(best, secondsSince(t0));
+    }
+    std::printf("%.0f occ/s (best of 10)\n", occurrences / best);
     return 0;
   }
   if (argc > 1) largest = std::strtoul(argv[1], nullptr, 10);
