@@ -82,8 +82,11 @@ bench:
 	devel/lib/sstar_sim/sstar_sim_render_bench
 	devel/lib/sstar_vision/sstar_vision_bench
 	# The reflex through ROS (its own master, started by roslaunch).
-	. devel/setup.sh && roslaunch sstar_launch reflex_bench.launch 2>&1 | \
-	  sed -n '/^Reflex through/,/missed reflexes/p'
+	# roslaunch exits 0 even when the required bench dies: its report is the check.
+	. devel/setup.sh && out=$$(roslaunch sstar_launch reflex_bench.launch 2>&1); \
+	  sed -n '/^Reflex through/,/missed reflexes/p' <<< "$$out"; \
+	  grep -q '^Reflex through' <<< "$$out" || \
+	  { echo "the reflex benchmark failed:"; grep -E '^reflex_bench:|has died' <<< "$$out"; exit 1; }
 	# The demo mission (thesis 5.5.3, the cameras streaming, real-time factor
 	# 3): wall time against simulated time, target wall / simulated <= 0.5.
 	@scripts/deps.sh demo

@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
       ros::TransportHints().tcpNoDelay());
   std::atomic<uint8_t> collide_state{255};
   ros::Subscriber status = nh.subscribe<sstar_msgs::BehaviourStatus>(
-      "rover/status/Collide", 10,
+      // The executive's own Collide (its instances are executive/<type>).
+      "rover/status/executive/Collide", 10,
       [&](const sstar_msgs::BehaviourStatus::ConstPtr& s) { collide_state = s->state; });
 
   // Everyone connected, and Collide armed.
