@@ -312,6 +312,50 @@ TEST(Elaborate, InliningExpansionIsBounded) {
   EXPECT_TRUE(e.has("graph nodes")) << e.diags.rendered();
 }
 
+/// `levels` phases, each using the one before: never nested in the text,
+/// but `levels` groups deep once inlined.
+std::string phaseChain(size_t levels, const std::string& use = "") {
+  std::string m = "phase P0 { B1() }\n";
+  for (size_t k = 1; k < levels; ++k) {
+    m += "phase P" + std::to_string(k) + " { P" + std::to_string(k - 1) + " }\n";
+  }
+  return m + "start " + (use.empty() ? "P" + std::to_string(levels - 1) : use) + " end\n";
+}
+
+TEST(Elaborate, DeepChainsOfUsesAreBoundedNotAStackOverflow) {
+  Catalog cat = loadCatalog("figure9");
+  // At the bound: it compiles, 256 groups one inside another.
+  Compiled ok(phaseChain(256), cat);
+  ASSERT_TRUE(ok.result.ok) << ok.diags.rendered();
+  EXPECT_NE(ok.node("P255/P254/P253"), nullptr);
+  // A hundred thousand levels: one error where the chain crosses the bound,
+  // at the definition, with the use it goes through; nothing is built.
+  Compiled deep(phaseChain(100000), cat);
+  EXPECT_FALSE(deep.result.ok);
+  EXPECT_EQ(deep.diags.errorCount(), 1u) << deep.diags.rendered().substr(0, 2000);
+  EXPECT_TRUE(deep.has("phase 'P256' nests 257 levels of phases and whiles when inlined; at most "
+                       "256 are allowed"))
+      << deep.diags.rendered().substr(0, 2000);
+  EXPECT_TRUE(deep.has("the deepest path goes through phase 'P255'"));
+  EXPECT_TRUE(deep.result.graph.nodes().empty());
+  // The stage itself can cross it: a while around the deepest allowed phase.
+  Compiled stage(phaseChain(256, "while W { P255 } ensure ()"), cat);
+  EXPECT_FALSE(stage.result.ok);
+  EXPECT_TRUE(stage.has("while 'W' nests 257 levels")) << stage.diags.rendered();
+  // Composite operands are groups too: an anonymous one per level.
+  Compiled wrapped(phaseChain(256, "B1() starts with [P255, B2())"), cat);
+  EXPECT_FALSE(wrapped.result.ok);
+  EXPECT_TRUE(wrapped.has("the mission nests 257 levels")) << wrapped.diags.rendered();
+  // The bound is an option.
+  CompileOptions shallow;
+  shallow.elaborate.max_depth = 3;
+  Compiled three(phaseChain(3), cat, "m.sstar", shallow);
+  EXPECT_TRUE(three.result.ok) << three.diags.rendered();
+  Compiled four(phaseChain(4), cat, "m.sstar", shallow);
+  EXPECT_FALSE(four.result.ok);
+  EXPECT_TRUE(four.has("at most 3 are allowed")) << four.diags.rendered();
+}
+
 TEST(Elaborate, IdsAreStableAcrossCompiles) {
   std::string text = readFile(missionPath("tracking_5_5_3_phase.sstar"));
   Compiled a(text, thesis());

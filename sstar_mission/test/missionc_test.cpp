@@ -477,6 +477,20 @@ TEST(Missionc, MaxNodesLimitsInlining) {
   EXPECT_EQ(large.status, 0) << large.err;
 }
 
+TEST(Missionc, MaxDepthLimitsNesting) {
+  // Figure 9 nests W1 > P2 > P1: three levels.
+  const std::string f = mission("figure9.sstar");
+  Result two = missionc(with(with({"check", "--max-depth", "2"}, catalogFor(f)), {f}));
+  EXPECT_EQ(two.status, 1);
+  EXPECT_NE(two.err.find("at most 2 are allowed"), std::string::npos) << two.err;
+  Result three = missionc(with(with({"check", "--max-depth=3"}, catalogFor(f)), {f}));
+  EXPECT_EQ(three.status, 0) << three.err;
+  for (const char* bad : {"deep", "0", "-1", "4294967296"}) {
+    Result r = missionc({"check", "--max-depth", bad, f});
+    EXPECT_EQ(r.status, 2) << bad;
+  }
+}
+
 TEST(Missionc, StatsPrintSizesAndPhaseTimes) {
   const std::string f = mission("figure9.sstar");
   Result r = missionc(with(with({"net", "--dot", "--stats"}, catalogFor(f)), {f}));

@@ -27,6 +27,13 @@ struct ElaborateLimits {
   /// Nodes the graph may have after inlining: a phase that uses a phase
   /// twice, 30 levels deep, would be 2^30 copies.
   uint64_t max_nodes = 4'000'000;
+  /// Levels of groups (phase and while instances, and the anonymous groups
+  /// of composite operands) one inside another after inlining: a chain of
+  /// phases that each use the one before is never nested in the text, but
+  /// is this deep. Building and walking the graph recurses once per level.
+  /// 256 levels take about half a megabyte of stack (more under
+  /// AddressSanitizer); a thread's default is 8 MiB.
+  uint32_t max_depth = 256;
 };
 
 struct ElaborateStats {

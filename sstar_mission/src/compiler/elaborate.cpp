@@ -55,6 +55,9 @@ struct Def {
   const ast::WhileDef* while_block = nullptr;
   Span name_span;
   uint64_t size = 0;   ///< nodes of its body when inlined (without its own group nodes)
+  /// Group levels it is when inlined: 1 for its own group, plus the deepest
+  /// nesting of groups (uses, inline definitions, wrapped operands) in it.
+  uint32_t depth = 0;
   size_t direct = 0;   ///< direct members of its group (see directMembers), ensures included
   bool bad = false;    ///< has errors or is too big: uses are not reported again
   const char* kind() const { return phase ? "phase" : "while"; }
@@ -314,6 +317,9 @@ class Elaborator {
       diags_.warning(m.start_kw, "the mission runs nothing: every phase and while in it is only "
                                  "a definition");
     }
+    if (deepest_ > limits_.max_depth && !too_deep_reported_) {
+      tooDeep(deepest_site_, "the mission", deepest_, deepest_use_);
+    }
     if (total > limits_.max_nodes && !oversized_reported_) {
       diags_.error(m.start_kw, "the mission expands to " + count(total) +
                                    " graph nodes once its phases and whiles are inlined; at most " +
@@ -461,6 +467,9 @@ class Elaborator {
     table_.prefetch(d->name);  // put() below, after the body
     size_t errors_before = diags_.errorCount();
     defining_.push_back(d);
+    // Its depth is its own: measured from its group, whatever encloses it.
+    const Level outer = level_;
+    level_ = Level{};
     uint64_t size = checkSequence(d->body());
     if (w) size = addSat(size, checkEnsure(*w));
     // Counted now, while the body is in cache: pass 2 would read every
@@ -468,8 +477,19 @@ class Elaborator {
     d->direct = directMembers(d->body().items) +
                 (w && ensures_[w->index] ? ensures_[w->index]->behaviours.size() : 0);
     defining_.pop_back();
+    d->depth = level_.deepest + 1;
+    const Level inner = level_;
+    level_ = outer;
     d->size = size;
-    d->bad = diags_.errorCount() > errors_before;
+    // A definition that uses a bad one is bad too, without an error of its
+    // own: one too deep (or too big) chain is reported once, where it
+    // first crosses the bound.
+    d->bad = diags_.errorCount() > errors_before || inner.uses_bad;
+    if (!d->bad && d->depth > limits_.max_depth) {
+      tooDeep(name.span, std::string(d->kind()) + " '" + d->name + "'", d->depth,
+              inner.deepest_use);
+      d->bad = true;
+    }
     if (!d->bad && addSat(size, kGroupNodes) > limits_.max_nodes) {
       Diagnostic& diag = diags_.error(
           name.span, std::string(d->kind()) + " '" + d->name + "' expands to " + count(size) +
@@ -504,8 +524,40 @@ class Elaborator {
   /// Nodes `e` expands to; `wrapped` adds a group when e is not atomic and
   /// must stand as one operand.
   uint64_t operand(const Element& e) {
+    if (atomic(e)) return check(e, false);
+    ++level_.now;
+    reach(level_.now, e.span, nullptr);
     uint64_t n = check(e, false);
-    return atomic(e) ? n : addSat(n, kGroupNodes);
+    --level_.now;
+    return addSat(n, kGroupNodes);
+  }
+
+  /// Notes that something reaches `depth` group levels below the current
+  /// definition's group (or the mission's top); `use` is the phase or while
+  /// used there, if any.
+  void reach(uint32_t depth, Span site, const Def* use) {
+    if (depth <= level_.deepest) return;
+    level_.deepest = depth;
+    level_.deepest_use = use;
+    if (defining_.empty()) {
+      deepest_ = depth;
+      deepest_site_ = site;
+      deepest_use_ = use;
+    }
+  }
+
+  /// The error for nesting deeper than limits_.max_depth.
+  void tooDeep(Span where, const std::string& what, uint32_t depth, const Def* through) {
+    Diagnostic& diag = diags_.error(
+        where, what + " nests " + std::to_string(depth) +
+                   " levels of phases and whiles when inlined; at most " +
+                   std::to_string(limits_.max_depth) + " are allowed");
+    if (through != nullptr) {
+      Diagnostics::note(diag, through->name_span,
+                        "the deepest path goes through " + std::string(through->kind()) + " '" +
+                            through->name + "', defined here");
+    }
+    too_deep_reported_ = true;
   }
 
   uint64_t check(const Element& e, bool top_level) {
@@ -537,10 +589,12 @@ class Elaborator {
       }
       case Element::Kind::Phase: {
         Def* d = define(&e, e.phase, nullptr);
+        if (d) reach(level_.now + d->depth, e.span, nullptr);
         return d ? addSat(d->size, kGroupNodes) : 0;
       }
       case Element::Kind::While: {
         Def* d = define(&e, nullptr, e.while_block);
+        if (d) reach(level_.now + d->depth, e.span, nullptr);
         return d ? addSat(d->size, kGroupNodes) : 0;
       }
     }
@@ -562,7 +616,12 @@ class Elaborator {
     }
     if (Def* d = table_.find(key)) {
       use_binding_.at(e.index) = d;
-      return d->bad ? 0 : addSat(d->size, kGroupNodes);
+      if (d->bad) {
+        level_.uses_bad = true;
+        return 0;
+      }
+      reach(level_.now + d->depth, e.use.span, d);
+      return addSat(d->size, kGroupNodes);
     }
     const std::string name(key);
     if (!collected_) collectDefinitions(*mission_);
@@ -1485,6 +1544,19 @@ class Elaborator {
   ir::Graph graph_;
   /// What naming needs of the nodes made so far (pass 2).
   ir::IdGather ids_;
+  /// Pass 1's nesting of group levels (see Def::depth), in the definition
+  /// being checked, or at the top.
+  struct Level {
+    uint32_t now = 0;      ///< levels enclosing the element being checked
+    uint32_t deepest = 0;  ///< the most any element reached
+    const Def* deepest_use = nullptr;  ///< the use that reached it
+    bool uses_bad = false;  ///< it uses a definition that is bad
+  };
+  Level level_;
+  uint32_t deepest_ = 0;  ///< the execution stage's deepest, from the top
+  Span deepest_site_;
+  const Def* deepest_use_ = nullptr;
+  bool too_deep_reported_ = false;
   std::vector<ir::NodeId> whiles_;
   std::vector<ir::NodeId> whiles_end_;  ///< by while: the last node of its subtree
   /// The behaviour nodes of manifests some ensure clause prohibits

@@ -72,6 +72,8 @@ options:
                           --dot' draws it ('ir' and --optimise do not apply)
   --stats                 print sizes and the time of each phase on stderr
   --max-nodes N           the most nodes inlining may produce (default 4000000)
+  --max-depth N           the most levels of phases and whiles one inside another
+                          after inlining (default 256)
   -h, --help              print this help and exit
 
 Without --manifest the catalog is empty, so every behaviour the mission names
@@ -104,6 +106,7 @@ struct Options {
   std::vector<std::string> manifests;
   std::vector<std::string> symbols;
   std::optional<uint64_t> max_nodes;
+  std::optional<uint32_t> max_depth;
   std::string file;
 };
 
@@ -189,6 +192,14 @@ Options parseArguments(int argc, char** argv) {
         usageError("--max-nodes needs a positive whole number, not '" + v + "'");
       }
       o.max_nodes = n;
+    } else if (name == "--max-depth") {
+      const std::string v = value();
+      uint32_t n = 0;
+      auto r = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size() || n == 0) {
+        usageError("--max-depth needs a positive whole number, not '" + v + "'");
+      }
+      o.max_depth = n;
     } else {
       usageError("unknown option '" + name + "'");
     }
@@ -298,6 +309,7 @@ int run(const Options& o) {
   // over its limit; reading one byte more lets it see the file is too long.
   CompileOptions copts;
   if (o.max_nodes) copts.elaborate.max_nodes = *o.max_nodes;
+  if (o.max_depth) copts.elaborate.max_depth = *o.max_depth;
   const size_t limit = copts.lexer.max_input_bytes + 1;
   std::string mission_text = readInput(o.file, limit, "mission file");
   std::vector<CatalogFile> catalog_files;
