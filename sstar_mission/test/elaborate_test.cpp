@@ -278,6 +278,41 @@ TEST(Elaborate, NestedEnsureContradictionsNameBothBlocks) {
   EXPECT_TRUE(c.has("'B4' runs inside while 'W', which prohibits it")) << c.diags.rendered();
 }
 
+// All independent errors in one run: the contradiction is found although
+// other parts of the mission have errors (the graph is built from what is
+// sound, with placeholders, and dropped).
+TEST(Elaborate, ContradictionsAreFoundBesideOtherErrors) {
+  Catalog cat = loadCatalog("figure9");
+  Compiled a(
+      "phase BAD { Nope() }\n"
+      "start\n"
+      "  B1(); Unknown(); BAD; MISSING; [ );\n"
+      "  while OUTER { while INNER { B2() } ensure (B3()) } ensure (!B3());\n"
+      "  B1() starts with Nope(); B12(); B2()\n"
+      "end\n",
+      cat);
+  EXPECT_FALSE(a.result.ok);
+  EXPECT_TRUE(a.result.graph.nodes().empty());
+  EXPECT_TRUE(a.has("unknown behaviour 'Nope'")) << a.diags.rendered();
+  EXPECT_TRUE(a.has("unknown behaviour 'Unknown'"));
+  EXPECT_TRUE(a.has("unknown phase or while 'MISSING'"));
+  EXPECT_TRUE(a.has("error: while 'INNER' requires 'B3', which the enclosing while 'OUTER' "
+                    "prohibits"))
+      << a.diags.rendered();
+  EXPECT_TRUE(a.has("warning: this step never ends by itself")) << a.diags.rendered();
+  // A contradiction inside a definition with errors waits for the fix.
+  Compiled b("phase P { Nope(); while W { B3() } ensure (!B3()) } start P end", cat);
+  EXPECT_TRUE(b.has("unknown behaviour 'Nope'"));
+  EXPECT_FALSE(b.has("prohibits it")) << b.diags.rendered();
+  // Too big to build: no graph, only the size error.
+  CompileOptions small;
+  small.elaborate.max_nodes = 5;
+  Compiled c("start Nope(); while W { B3(); B3(); B3(); B3() } ensure (!B3()) end", cat,
+             "m.sstar", small);
+  EXPECT_TRUE(c.has("graph nodes")) << c.diags.rendered();
+  EXPECT_FALSE(c.has("prohibits it")) << c.diags.rendered();
+}
+
 TEST(Elaborate, StepsThatNeverEndWarn) {
   Catalog cat = loadCatalog("figure9");
   Compiled c("start B12(); B1() end", cat);  // B12 is continuous

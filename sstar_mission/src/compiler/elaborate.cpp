@@ -330,11 +330,20 @@ class Elaborator {
       stats->uses = uses_;
       stats->calls = resolved_calls_;
     }
-    if (diags_.hasErrors()) {
+    // With errors, pass 2 still runs, on what is sound, for the checks that
+    // need the graph (nested-ensure contradictions, steps that never end):
+    // a call with errors, or a use or an inline definition of a definition
+    // with errors, becomes a placeholder node (partial_). Not when the
+    // mission is too big or too deep to build at all.
+    partial_ = diags_.hasErrors();
+    if (partial_ && (oversized_reported_ || too_deep_reported_ || total > limits_.max_nodes ||
+                     deepest_ > limits_.max_depth)) {
       ir::Graph none;
       none.source_name = diags_.source().name();
       return none;
     }
+    // A placeholder where pass 1 counted nothing (a bad use): one node more.
+    if (partial_) total = addSat(total, uses_ + m.definitions);
     // Pass 2, into the graph that holds the calls' arguments already. Pass 1
     // counted the nodes; there are a few more edges.
     ir::Graph& g = graph_;
@@ -1298,22 +1307,40 @@ class Elaborator {
   ir::NodeId lowerAtom(const Element& e, ir::NodeId parent) {
     switch (e.kind) {
       case Element::Kind::Call:
+        if (partial_ && calls_[e.call.index].known == nullptr) return placeholder(e, parent);
         return behaviourNode(e.call, parent, false);
-      case Element::Kind::Use:
-        return instantiate(*use_binding_.at(e.index), e.span, parent);
+      case Element::Kind::Use: {
+        const Def* d = use_binding_.at(e.index);
+        if (partial_ && (d == nullptr || d->bad)) return placeholder(e, parent);
+        return instantiate(*d, e.span, parent);
+      }
       default: {
         const uint32_t key = e.phase ? e.phase->index : e.while_block->index;
-        return instantiate(*def_of_ast_.at(key), e.span, parent);
+        const Def* d = def_of_ast_.at(key);
+        if (partial_ && (d == nullptr || d->bad)) return placeholder(e, parent);
+        return instantiate(*d, e.span, parent);
       }
     }
+  }
+
+  /// In a graph built despite errors (partial_), what stands for an element
+  /// that has them: a behaviour node of no type, which ends, offends no
+  /// prohibition and is never planned (the graph is dropped).
+  ir::NodeId placeholder(const Element& e, ir::NodeId parent) {
+    ir::Node& node = newNode(ir::NodeKind::Behaviour, "", e.span, parent);
+    ids_.add(node);
+    return node.index;
   }
 
   // The steps below are filled in place (push_back into a fresh Step), not
   // assigned from temporaries: lowering makes one per element.
   Step lower(const Element& e, ir::NodeId parent) {
     Step s;
-    if (atomic(e)) {
-      const ir::NodeId n = lowerAtom(e, parent);
+    // An empty list is a syntax error, so only a partial graph has one.
+    const bool empty_list = (e.kind == Element::Kind::StartList ||
+                             e.kind == Element::Kind::EndList) && e.items.empty();
+    if (atomic(e) || empty_list) {
+      const ir::NodeId n = empty_list ? placeholder(e, parent) : lowerAtom(e, parent);
       s.entries.push_back({n, 0});
       s.exits.push_back(n);
       s.terminates = terminates(n);
@@ -1557,6 +1584,8 @@ class Elaborator {
   Span deepest_site_;
   const Def* deepest_use_ = nullptr;
   bool too_deep_reported_ = false;
+  /// Pass 2 runs on a mission with errors (see run()).
+  bool partial_ = false;
   std::vector<ir::NodeId> whiles_;
   std::vector<ir::NodeId> whiles_end_;  ///< by while: the last node of its subtree
   /// The behaviour nodes of manifests some ensure clause prohibits
