@@ -160,6 +160,14 @@ Options parseArguments(int argc, char** argv) {
     auto flag = [&]() {
       if (inline_value) usageError("option '" + name + "' takes no value");
     };
+    // A whole number above 0 that fits in T.
+    auto positiveOf = [&](const std::string& option, const std::string& v, auto n) {
+      auto r = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size() || n == 0) {
+        usageError(option + " needs a positive whole number, not '" + v + "'");
+      }
+      return n;
+    };
     if (name == "--json") {
       flag();
       json = true;
@@ -185,21 +193,9 @@ Options parseArguments(int argc, char** argv) {
       o.symbols.push_back(value());
       if (o.symbols.back().empty()) usageError("option '--symbols' needs a file name");
     } else if (name == "--max-nodes") {
-      const std::string v = value();
-      uint64_t n = 0;
-      auto r = std::from_chars(v.data(), v.data() + v.size(), n);
-      if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size() || n == 0) {
-        usageError("--max-nodes needs a positive whole number, not '" + v + "'");
-      }
-      o.max_nodes = n;
+      o.max_nodes = positiveOf(name, value(), uint64_t{0});
     } else if (name == "--max-depth") {
-      const std::string v = value();
-      uint32_t n = 0;
-      auto r = std::from_chars(v.data(), v.data() + v.size(), n);
-      if (v.empty() || r.ec != std::errc() || r.ptr != v.data() + v.size() || n == 0) {
-        usageError("--max-depth needs a positive whole number, not '" + v + "'");
-      }
-      o.max_depth = n;
+      o.max_depth = positiveOf(name, value(), uint32_t{0});
     } else {
       usageError("unknown option '" + name + "'");
     }
