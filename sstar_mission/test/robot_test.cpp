@@ -152,8 +152,8 @@ TEST(Robot, CollideTakesOverFromMoveForwardWhichResumesAndFinishes) {
 
 // Collide clears the obstacle by what the bumpers say: a rear press drives it
 // forward, a left press turns it right; still pressed at the end of a round
-// (a bumper that stays pressed makes no new trigger), it goes round again,
-// at most three times.
+// (a bumper that stays pressed makes no new trigger), it goes round again
+// until nothing is pressed.
 TEST(Robot, CollideEvadesByThePressedBumpersUntilClear) {
   FakeRover r;
   auto& collide = r.add("Collide");
@@ -166,7 +166,7 @@ TEST(Robot, CollideEvadesByThePressedBumpersUntilClear) {
   // Still pressed after the first round (0.8 s back, at most 2 s turning):
   // the second round backs away from the left bumper's obstacle and turns right.
   bool backed = false, turned_right = false, turned_left = false;
-  for (int i = 0; i < 1000 && collide.status().lifecycle == BehaviourState::Running; ++i) {
+  for (int i = 0; i < 3000 && collide.status().lifecycle == BehaviourState::Running; ++i) {
     r.step();
     const auto v = r.reps.locomotor->get();
     if (r.clock->now() > seconds(3.0)) {
@@ -178,10 +178,16 @@ TEST(Robot, CollideEvadesByThePressedBumpersUntilClear) {
   EXPECT_TRUE(backed);
   EXPECT_TRUE(turned_right);
   EXPECT_FALSE(turned_left);
-  // Three rounds at most while it stays pressed: it ended (and is armed again).
+  // Still pressed after ten rounds' time: it is still at it.
+  EXPECT_EQ(collide.state(), BehaviourState::Running);
+  EXPECT_GE(toSeconds(r.clock->now()), 10 * (0.8 + 2.0));
+  // Let go: the round in progress is finished, then it ends (and is armed
+  // again).
+  r.reps.collision->set(Contact{false, 1, {}}, "world", r.clock->now());
+  const double released = toSeconds(r.clock->now());
+  for (int i = 0; i < 1000 && collide.status().lifecycle == BehaviourState::Running; ++i) r.step();
   EXPECT_EQ(collide.state(), BehaviourState::Active);
-  EXPECT_GE(toSeconds(r.clock->now()), 3 * 0.8 + 3 * 0.6 - 0.1);
-  EXPECT_LE(toSeconds(r.clock->now()), 3 * (0.8 + 2.0) + 0.2);
+  EXPECT_LE(toSeconds(r.clock->now()) - released, 0.8 + 2.0 + 0.2);
 }
 
 TEST(Robot, ReleasingTheBumperDoesNotStartCollide) {

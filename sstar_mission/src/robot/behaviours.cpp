@@ -383,7 +383,6 @@ class Collide final : public PureBehaviour {
   static constexpr double kBackSpeed = 0.2;  // m/s
   static constexpr double kBackTime = 0.8;   // s
   static constexpr double kTurnRate = 0.8;   // rad/s
-  static constexpr int kRounds = 3;
   static BehaviourManifest manifest() {
     BehaviourManifest m;
     m.name = "Collide";
@@ -414,8 +413,13 @@ class Collide final : public PureBehaviour {
       ctx.contribute(kLocomotorOut, Velocity{back_, 0.0});
     } else if (t < kBackTime + turn_time_) {
       ctx.contribute(kLocomotorOut, Velocity{0.0, sign_ * kTurnRate});
-    } else if (c.contact && ++round_ < kRounds) {
-      plan(ctx.now(), c);  // still touching: again, by what is pressed now
+    } else if (c.contact) {
+      // Still touching: again, by what is pressed now, for as long as it
+      // takes. A bumper that stays pressed makes no new trigger, so ending
+      // now would hand the wheels back to a behaviour that pushes on into
+      // what the sonar does not see (a low box, a kerb) for good.
+      ++round_;
+      plan(ctx.now(), c);
       ctx.contribute(kLocomotorOut, Velocity{back_, 0.0});
     } else {
       return CycleResult::Succeeded;
