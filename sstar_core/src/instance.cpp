@@ -265,6 +265,10 @@ void BehaviourInstance::sendInhibitions(Time t) {
       rt_.resolve(incompatible_types_, incompatible_instances_);
   targets.erase(std::remove(targets.begin(), targets.end(), this), targets.end());
   held_.reserve(held_.size() + targets.size());  // no allocation between +1 and its record
+  // Noted before the targets change: instances added from now on inherit
+  // the inhibition (Runtime::inheritInhibitions).
+  rt_.holders_.emplace_back(this, epoch);
+  rt_.holder_count_.store(rt_.holders_.size());
   for (BehaviourInstance* target : targets) {
     target->changeInhibition(+1, t);
     held_.emplace_back(target, epoch);
@@ -288,6 +292,10 @@ void BehaviourInstance::releaseInhibitions(Time t, uint32_t epoch) {
     }
   }
   held_.resize(kept);
+  auto& holders = rt_.holders_;
+  holders.erase(std::remove(holders.begin(), holders.end(), std::make_pair(this, epoch)),
+                holders.end());
+  rt_.holder_count_.store(holders.size());
 }
 
 std::vector<std::string> BehaviourInstance::holding() const {

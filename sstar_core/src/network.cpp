@@ -753,8 +753,32 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
   }
   list->push_back(inst);
   lock.unlock();
+  // Read after the insert: an inhibitor that resolved its targets before
+  // the insert has counted itself already (sendInhibitions), and one that
+  // resolves them after finds the instance (the duplicate is skipped).
+  if (holder_count_.load() > 0) inheritInhibitions(*inst);
   inst->attachDaemons();
   return *inst;
+}
+
+void Runtime::inheritInhibitions(BehaviourInstance& inst) {
+  DispatchScope deliver_after_unlock;  // declared first: ends after the lock is released
+  std::lock_guard<std::mutex> guard(inhibition_lock_);
+  const Time now = clock().now();
+  auto names = [](const std::vector<std::string>& list, const std::string& name) {
+    return std::find(list.begin(), list.end(), name) != list.end();
+  };
+  for (const auto& [holder, epoch] : holders_) {
+    if (holder == &inst || holder->group_->closing.load(std::memory_order_relaxed)) continue;
+    if (!names(holder->incompatible_types_, inst.manifest_.name) &&
+        !names(holder->incompatible_instances_, inst.id_))
+      continue;
+    auto& held = holder->held_;
+    const std::pair<BehaviourInstance*, uint32_t> record(&inst, epoch);
+    if (std::find(held.begin(), held.end(), record) != held.end()) continue;
+    held.push_back(record);
+    inst.changeInhibition(+1, now);
+  }
 }
 
 }  // namespace detail
@@ -936,6 +960,13 @@ void Network::removeGroup(GroupId id) {
       inst->held_.clear();
       inst->held_.shrink_to_fit();
     }
+    auto& holders = rt.holders_;
+    holders.erase(std::remove_if(holders.begin(), holders.end(),
+                                 [g](const std::pair<BehaviourInstance*, uint32_t>& h) {
+                                   return h.first->group_ == g;
+                                 }),
+                  holders.end());
+    rt.holder_count_.store(holders.size());
     std::shared_lock<std::shared_mutex> lock(rt.structure_lock_);
     for (const auto& entry : rt.groups_) {
       for (BehaviourInstance* holder : entry.second->instances.items()) {

@@ -605,6 +605,9 @@ class Runtime {
   /// Instances currently registered under the given behaviour types and ids.
   std::vector<BehaviourInstance*> resolve(const std::vector<std::string>& types,
                                           const std::vector<std::string>& ids);
+  /// A newly added instance starts inhibited by every instance that holds
+  /// its inhibitions now and names its type or id (docs/runtime.md).
+  void inheritInhibitions(BehaviourInstance& inst);
 
   void countCycle() { cycles_.fetch_add(1, std::memory_order_relaxed); }
 
@@ -667,6 +670,11 @@ class Runtime {
   // Serialises sending and releasing inhibitions network-wide (taken before
   // status locks and the shared structure lock; never while a status lock is held).
   std::mutex inhibition_lock_;
+  /// The activations that have sent their inhibitions and not released
+  /// them yet (instance, epoch), under inhibition_lock_; their number is
+  /// also in holder_count_, for addInstance to skip the lock when it is 0.
+  std::vector<std::pair<BehaviourInstance*, uint32_t>> holders_;
+  std::atomic<size_t> holder_count_{0};
   std::mutex trace_lock_;  // a leaf lock: nothing is taken while it is held
   uint64_t trace_seq_ = 0;
   std::atomic<uint64_t> transitions_{0};

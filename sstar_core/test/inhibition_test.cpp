@@ -37,6 +37,47 @@ TEST(Inhibition, StartInhibitsEndReleases) {
   EXPECT_TRUE(inh.holding().empty());
 }
 
+// An instance added while an inhibitor holds its inhibitions is inhibited
+// too, from the moment it is added (a mission that arrives while Collide
+// backs off), and released with the rest; one added after the release is
+// free. By type and by id, once each.
+TEST(Inhibition, InstancesAddedWhileInhibitionsAreHeldStartInhibited) {
+  Fixture f;
+  InstanceConfig ic = inhibitor("I", {"Counter"});
+  ic.incompatible_instances = {"Named"};
+  auto& inh = f.net->addInstance("Forever", std::move(ic));
+  f.net->activate(inh);
+  f.net->waitIdle();
+  ASSERT_EQ(inh.state(), BehaviourState::Running);
+  EXPECT_TRUE(inh.holding().empty());  // nothing to inhibit yet
+  auto& late = f.add("Counter", "Late");
+  auto& named = f.add("Forever", "Named");
+  auto& other = f.add("Forever", "Other");
+  EXPECT_EQ(late.status().inhibitions, 1u);
+  EXPECT_EQ(named.status().inhibitions, 1u);
+  EXPECT_EQ(other.status().inhibitions, 0u);
+  EXPECT_EQ(inh.holding(), (std::vector<std::string>{"Late", "Named"}));
+  f.net->activate(late);
+  f.net->waitIdle();
+  EXPECT_EQ(late.state(), BehaviourState::Inhibited);  // started, waits for the release
+  f.net->stop(inh);
+  f.net->waitIdle();
+  EXPECT_EQ(late.status().inhibitions, 0u);
+  EXPECT_EQ(named.status().inhibitions, 0u);
+  EXPECT_NE(late.state(), BehaviourState::Inhibited);
+  EXPECT_TRUE(inh.holding().empty());
+  auto& after = f.add("Counter", "After");
+  EXPECT_EQ(after.status().inhibitions, 0u);
+  // Re-activated, it inhibits what is there again (and only once each).
+  f.net->activate(inh);
+  f.net->waitIdle();
+  EXPECT_EQ(after.status().inhibitions, 1u);
+  auto& again = f.add("Counter", "Again");
+  EXPECT_EQ(again.status().inhibitions, 1u);
+  EXPECT_EQ(after.status().inhibitions, 1u);
+  for (const auto& x : f.exceptions()) ADD_FAILURE() << x.what;
+}
+
 TEST(Inhibition, CountersPairAcrossOverlappingInhibitors) {
   Fixture f;
   auto& c = f.add("Counter", "C");
