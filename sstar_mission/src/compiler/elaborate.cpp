@@ -317,8 +317,9 @@ class Elaborator {
       diags_.warning(m.start_kw, "the mission runs nothing: every phase and while in it is only "
                                  "a definition");
     }
-    if (deepest_ > limits_.max_depth && !too_deep_reported_) {
-      tooDeep(deepest_site_, "the mission", deepest_, deepest_use_);
+    // level_ is the execution stage's now (define() keeps its own).
+    if (level_.deepest > limits_.max_depth && !too_deep_reported_) {
+      tooDeep(level_.deepest_site, "the mission", level_.deepest, level_.deepest_use);
     }
     if (total > limits_.max_nodes && !oversized_reported_) {
       diags_.error(m.start_kw, "the mission expands to " + count(total) +
@@ -336,8 +337,7 @@ class Elaborator {
     // with errors, becomes a placeholder node (partial_). Not when the
     // mission is too big or too deep to build at all.
     partial_ = diags_.hasErrors();
-    if (partial_ && (oversized_reported_ || too_deep_reported_ || total > limits_.max_nodes ||
-                     deepest_ > limits_.max_depth)) {
+    if (partial_ && (oversized_reported_ || too_deep_reported_ || total > limits_.max_nodes)) {
       ir::Graph none;
       none.source_name = diags_.source().name();
       return none;
@@ -547,12 +547,8 @@ class Elaborator {
   void reach(uint32_t depth, Span site, const Def* use) {
     if (depth <= level_.deepest) return;
     level_.deepest = depth;
+    level_.deepest_site = site;
     level_.deepest_use = use;
-    if (defining_.empty()) {
-      deepest_ = depth;
-      deepest_site_ = site;
-      deepest_use_ = use;
-    }
   }
 
   /// The error for nesting deeper than limits_.max_depth.
@@ -1576,13 +1572,11 @@ class Elaborator {
   struct Level {
     uint32_t now = 0;      ///< levels enclosing the element being checked
     uint32_t deepest = 0;  ///< the most any element reached
+    Span deepest_site;     ///< the element that reached it
     const Def* deepest_use = nullptr;  ///< the use that reached it
     bool uses_bad = false;  ///< it uses a definition that is bad
   };
   Level level_;
-  uint32_t deepest_ = 0;  ///< the execution stage's deepest, from the top
-  Span deepest_site_;
-  const Def* deepest_use_ = nullptr;
   bool too_deep_reported_ = false;
   /// Pass 2 runs on a mission with errors (see run()).
   bool partial_ = false;

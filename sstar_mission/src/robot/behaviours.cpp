@@ -404,10 +404,7 @@ class Collide final : public PureBehaviour {
   }
   CycleResult cycle(CycleContext& ctx) override {
     const Contact c = ctx.get<Contact>(kCollision);
-    if (ctx.firstCycle()) {
-      round_ = 0;
-      plan(ctx.now(), c);
-    }
+    if (ctx.firstCycle()) plan(ctx.now(), c);
     const double t = toSeconds(ctx.now() - start_);
     if (t < kBackTime) {
       ctx.contribute(kLocomotorOut, Velocity{back_, 0.0});
@@ -418,7 +415,6 @@ class Collide final : public PureBehaviour {
       // takes. A bumper that stays pressed makes no new trigger, so ending
       // now would hand the wheels back to a behaviour that pushes on into
       // what the sonar does not see (a low box, a kerb) for good.
-      ++round_;
       plan(ctx.now(), c);
       ctx.contribute(kLocomotorOut, Velocity{back_, 0.0});
     } else {
@@ -447,7 +443,6 @@ class Collide final : public PureBehaviour {
 
   std::minstd_rand rng_;
   Time start_{0};
-  int round_ = 0;
   double back_ = -kBackSpeed, turn_time_ = 1, sign_ = 1;
 };
 
