@@ -574,6 +574,15 @@ void Network::expectInstance(std::string_view id) const noexcept {
   rt_->by_id_.prefetch(rt_->by_id_.hash(id));
 }
 
+void Network::expectRule(BehaviourInstance* const* sources, size_t n_sources,
+                         BehaviourInstance* const* others, size_t n_others) const noexcept {
+  for (size_t i = 0; i < n_sources; ++i) {
+    __builtin_prefetch(&sources[i]->group_);
+    sources[i]->status_.prefetchWatchers();
+  }
+  for (size_t i = 0; i < n_others; ++i) __builtin_prefetch(&others[i]->group_);
+}
+
 namespace detail {
 
 BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const InstanceConfig& cfg,

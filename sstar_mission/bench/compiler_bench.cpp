@@ -28,9 +28,10 @@
 // bench), so read the table.
 //
 // `sstar_mission_bench N` stops at N occurrences; `sstar_mission_bench
-// --profile-compile N` only compiles the N-occurrence mission, 20 times, and
-// prints the best MB/s: what to run under `perf record`; `--profile-network
-// N` does the same for network construction (plan and instantiate, 10 times).
+// --profile-compile N [R]` only compiles the N-occurrence mission, R times
+// (default 20), and prints the best MB/s: what to run under `perf record`;
+// `--profile-network N [R]` does the same for network construction (plan and
+// instantiate, R times, default 10).
 #include <malloc.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -327,21 +328,26 @@ int main(int argc, char** argv) {
     mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
     World world;
     const std::string text = generate(std::strtoul(argv[2], nullptr, 10));
-    double best = 1e30;
-    for (int r = 0; r < 20; ++r) {
+    const int reps = argc > 3 ? std::max(1, std::atoi(argv[3])) : 20;
+    double best = 1e30, best_parse = 1e30, best_elaborate = 1e30;
+    for (int r = 0; r < reps; ++r) {
       SourceFile source("bench.sstar", text);
       Diagnostics diags(source);
       auto t0 = Clock::now();
       CompileResult c = compileMission(source, world.catalog, diags);
       best = std::min(best, secondsSince(t0));
+      best_parse = std::min(best_parse, (c.stats.lex_ms + c.stats.parse_ms) / 1e3);
+      best_elaborate = std::min(best_elaborate, c.stats.elaborate_ms / 1e3);
       if (!c.ok) return 1;
     }
-    std::printf("%.1f MB/s (best of 20)\n", text.size() / best / 1e6);
+    std::printf("%.1f MB/s (best of %d); best: lex+parse %.1f MB/s, check+IR %.1f MB/s\n",
+                text.size() / best / 1e6, reps, text.size() / best_parse / 1e6,
+                text.size() / best_elaborate / 1e6);
     return 0;
   }
   if (argc > 2 && std::strcmp(argv[1], "--profile-network") == 0) {
     // The same for network construction: compiles once, then plans and
-    // instantiates 10 times.
+    // instantiates R times.
     mallopt(M_MMAP_MAX, 0);
     mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
     World world;
@@ -350,15 +356,23 @@ int main(int argc, char** argv) {
     Diagnostics diags(source);
     CompileResult c = compileMission(source, world.catalog, diags);
     if (!c.ok) return 1;
-    double best = 1e30;
-    for (int r = 0; r < 10; ++r) {
+    const int reps = argc > 3 ? std::max(1, std::atoi(argv[3])) : 10;
+    double best = 1e30, best_plan = 1e30, best_instantiate = 1e30;
+    for (int r = 0; r < reps; ++r) {
       sstar::Network net(networkOptions(world));
       addRepresentations(net);
       auto t0 = Clock::now();
-      instantiate(planNetwork(c.graph, world.catalog), net);
-      best = std::min(best, secondsSince(t0));
+      NetworkPlan plan = planNetwork(c.graph, world.catalog);
+      const double planned = secondsSince(t0);
+      instantiate(std::move(plan), net);
+      const double s = secondsSince(t0);
+      best = std::min(best, s);
+      best_plan = std::min(best_plan, planned);
+      best_instantiate = std::min(best_instantiate, s - planned);
     }
-    std::printf("%.0f occ/s (best of 10)\n", occurrences / best);
+    std::printf("%.0f occ/s (best of %d); per occurrence, best: plan %.0f ns, instantiate %.0f ns\n",
+                occurrences / best, reps, best_plan / occurrences * 1e9,
+                best_instantiate / occurrences * 1e9);
     return 0;
   }
   if (argc > 1) largest = std::strtoul(argv[1], nullptr, 10);

@@ -117,6 +117,14 @@ class Network {
   std::vector<BehaviourInstance*> instances() const;
   std::vector<BehaviourInstance*> instancesOf(const std::string& behaviour) const;
 
+  /// A hint like expectInstance, for a caller that adds many rules in a row:
+  /// a rule naming these instances is about to be added, so the network
+  /// starts fetching what it will look at of them (the rule's checks read
+  /// each instance's group, and a source's status takes a watcher). In a big
+  /// network the instances were made long before and are out of cache.
+  /// Changes nothing; the pointers are not dereferenced.
+  void expectRule(BehaviourInstance* const* sources, size_t n_sources,
+                  BehaviourInstance* const* others, size_t n_others) const noexcept;
   /// Adds a temporal rule; throws ConfigError for an empty or foreign source/target.
   /// The network copies what it keeps into one block of its own.
   void addRule(const TemporalRule& rule);

@@ -94,6 +94,12 @@ class Representation {
   /// Adding is amortised O(1); removing is O(watchers), so remove many at
   /// once with removeWatchersIf.
   void addWatcher(std::shared_ptr<Watcher> watcher);
+  /// A hint ahead of addWatcher (building a big network): starts fetching
+  /// the memory it touches first. Changes nothing.
+  void prefetchWatchers() const noexcept {
+    __builtin_prefetch(&watchers_lock_, 1);
+    __builtin_prefetch(&watchers_, 1);
+  }
   void removeWatcher(const Watcher* watcher);
   /// Removes every watcher for which `pred` is true; returns how many.
   size_t removeWatchersIf(const std::function<bool(const Watcher*)>& pred);

@@ -104,7 +104,6 @@ class Planner {
 
  private:
   const Node& node(NodeId n) const { return g_.node(n); }
-  const std::string& id(uint32_t instance) const { return plan_.instances[instance].id; }
 
   // --- instances --------------------------------------------------------------
   void findStoppableGroups() {
@@ -417,14 +416,25 @@ class Planner {
     std::vector<uint32_t> head(plan_.instances.size(), kNone);  // by lowest source
     std::vector<uint32_t> next;                                 // by rule, the chain
     Ids sources, sorted, other;
+    // The sources' ids for the description, from the graph (an instance's id
+    // is its node's): the graph keeps them in node order, near the nodes
+    // read here, while the plan's instances were made a pass ago and are out
+    // of cache in a big plan.
+    std::vector<std::string_view> source_ids;
     for (const Node& t : g_.nodes()) {
       sources.clear();
+      source_ids.clear();
       double delay = 0;
       for (uint32_t ei : g_.in(t.index)) {
         const ir::Edge& e = g_.edges()[ei];
         if (e.relation != Relation::FollowedBy) continue;
-        const uint32_t s = endedOf(e.from);
-        if (std::find(sources.begin(), sources.end(), s) == sources.end()) sources.push_back(s);
+        const Node& from = node(e.from);
+        const NodeId ended = isGroup(from) ? from.finish : e.from;
+        const uint32_t s = instance_of_[ended];
+        if (std::find(sources.begin(), sources.end(), s) == sources.end()) {
+          sources.push_back(s);
+          source_ids.push_back(node(ended).id);
+        }
         delay = std::max(delay, e.delay);
       }
       if (sources.empty()) continue;
@@ -457,12 +467,12 @@ class Planner {
       }
       // "a, b ; t", in one allocation (a million rules have one each).
       size_t length = 3 + t.id.size();
-      for (uint32_t s : sources) length += id(s).size() + 2;
+      for (std::string_view s : source_ids) length += s.size() + 2;
       std::string description;
       description.reserve(length);
-      for (uint32_t s : sources) {
+      for (std::string_view s : source_ids) {
         if (!description.empty()) description += ", ";
-        description += id(s);
+        description += s;
       }
       description += " ; ";
       description += t.id;
@@ -837,7 +847,28 @@ Instantiated build(Plan& plan, sstar::Network& net, sstar::GroupId group) {
   // vectors and the description keep their capacity from rule to rule
   // instead of being allocated for each of a million rules.
   sstar::TemporalRule t;
-  for (const auto& r : plan.rules) {
+  // As for the ids above: a few rules ahead, the network is told which
+  // instances come (in a big network they were made long before).
+  constexpr size_t kRulesAhead = 8;
+  std::vector<sstar::BehaviourInstance*> ahead;
+  auto expect = [&](const PlanRule& r) {
+    ahead.clear();
+    for (uint32_t k : r.sources) {
+      if (k < out.instances.size()) ahead.push_back(out.instances[k]);
+    }
+    const size_t n_sources = ahead.size();
+    for (uint32_t k : r.targets) {
+      if (k < out.instances.size()) ahead.push_back(out.instances[k]);
+    }
+    for (uint32_t k : r.unless_activated) {
+      if (k < out.instances.size()) ahead.push_back(out.instances[k]);
+    }
+    net.expectRule(ahead.data(), n_sources, ahead.data() + n_sources, ahead.size() - n_sources);
+  };
+  for (size_t k = 0; k < std::min(kRulesAhead, plan.rules.size()); ++k) expect(plan.rules[k]);
+  for (size_t at = 0; at < plan.rules.size(); ++at) {
+    const PlanRule& r = plan.rules[at];
+    if (at + kRulesAhead < plan.rules.size()) expect(plan.rules[at + kRulesAhead]);
     t.sources.clear();
     t.targets.clear();
     t.unless_activated.clear();
