@@ -33,6 +33,20 @@ TEST(Units, ConvertsWithinADimension) {
   EXPECT_DOUBLE_EQ(toSI(7, ""), 7);
 }
 
+TEST(Units, FindsEveryUnitByItsWholeName) {
+  for (const std::string& name : unitNames()) {
+    const UnitInfo* u = findUnit(name);
+    ASSERT_NE(u, nullptr) << name;
+    EXPECT_EQ(std::string(u->name), name);
+  }
+  ASSERT_NE(findUnit(""), nullptr);
+  EXPECT_EQ(std::string(findUnit("")->dimension), "dimensionless");
+  // Same first letter or same length as a unit, but none.
+  for (const char* other : {"mn", "dag", "ss", "c", "m/", "rad/", "M", "degs", "min/s"}) {
+    EXPECT_EQ(findUnit(other), nullptr) << other;
+  }
+}
+
 TEST(Units, RejectsOtherDimensionsAndUnknownUnits) {
   std::string error;
   EXPECT_FALSE(convertUnit(2, "s", "deg", error));

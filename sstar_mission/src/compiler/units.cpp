@@ -37,8 +37,13 @@ const UnitInfo* findUnit(std::string_view name) {
     for (size_t i = 0; i < names.size(); ++i) names[i] = kUnits[i].name;
     return names;
   }();
-  for (size_t i = 0; i < kNames.size(); ++i) {
-    if (kNames[i] == name) return &kUnits[i];
+  // Every number of a mission looks its unit up (twice, with the
+  // parameter's): the first byte rules out most names without a call to
+  // memcmp.
+  if (name.empty()) return &kUnits[0];
+  for (size_t i = 1; i < kNames.size(); ++i) {
+    const std::string_view n = kNames[i];
+    if (n.size() == name.size() && n[0] == name[0] && n == name) return &kUnits[i];
   }
   return nullptr;
 }
