@@ -138,6 +138,30 @@ TEST(Golden, Figure9InstancesAsTheTextDescribes) {
   }
 }
 
+/// The limits a golden mission asks for on its first line, e.g.
+/// `// golden limits: max_input_bytes=200 max_tokens=20` (the defaults, 64
+/// MiB and 16M tokens, would need files of that size); the others stay.
+CompileOptions goldenOptions(const std::string& text) {
+  CompileOptions o;
+  const std::string key = "// golden limits:";
+  if (text.compare(0, key.size(), key) != 0) return o;
+  std::istringstream words(text.substr(key.size(), text.find('\n') - key.size()));
+  std::string word;
+  while (words >> word) {
+    const size_t eq = word.find('=');
+    const std::string name = word.substr(0, eq);
+    const size_t value = eq == std::string::npos ? 0 : std::stoul(word.substr(eq + 1));
+    if (name == "max_input_bytes") {
+      o.lexer.max_input_bytes = value;
+    } else if (name == "max_tokens") {
+      o.lexer.max_tokens = value;
+    } else {
+      ADD_FAILURE() << "unknown golden limit '" << name << "'";
+    }
+  }
+  return o;
+}
+
 TEST(Golden, Diagnostics) {
   Catalog catalog = loadCatalog({"thesis"});
   std::vector<std::string> files;
@@ -156,7 +180,7 @@ TEST(Golden, Diagnostics) {
     std::string shown = name.substr(name.rfind('/') + 1);
     SourceFile source(shown, readFile(dir + name));
     Diagnostics diags(source);
-    CompileResult r = compileMission(source, catalog, diags);
+    CompileResult r = compileMission(source, catalog, diags, goldenOptions(source.text()));
     std::string out = diags.rendered() + (r.ok ? "result: compiles\n" : "result: rejected\n");
     std::string golden = dir + shown.substr(0, shown.size() - 6) + ".expected";
     expectGolden(golden, out);

@@ -62,6 +62,9 @@ std::string describe(TokenKind k);
 /// has millions of tokens), so the source must outlive its tokens.
 struct Token {
   TokenKind kind = TokenKind::EndOfFile;
+  /// EndOfFile: lexing stopped at a limit (input size, token count), not at
+  /// the end of the text; what the parser finds missing there is no error.
+  bool stopped = false;
   Span span;
   std::string_view text;  ///< the source text (names as written; over-long ones truncated)
   double number = 0;      ///< Number: the value as written, before units

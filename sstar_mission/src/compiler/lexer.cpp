@@ -284,6 +284,7 @@ void Lexer::next(Token& t) {
     }
     ++count_;
     finish(0);
+    eof_.stopped = true;
     t = eof_;
     return;
   }
@@ -298,7 +299,11 @@ void Lexer::next(Token& t) {
         diags_->error(Span::at(pos_),
                       "more than " + std::to_string(limits_.max_tokens) + " tokens; stopping here");
       }
-      break;
+      ++count_;
+      finish(static_cast<uint32_t>(text_.size()));
+      eof_.stopped = true;
+      t = eof_;
+      return;
     }
     const char c = text_[pos_];
     if (is(c, kSingle)) {

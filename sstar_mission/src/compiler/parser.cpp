@@ -356,9 +356,11 @@ class Parser {
   }
 
   /// A syntax error; once parsing has stopped at the nesting bound, the
-  /// unwinding produces no further (meaningless) errors.
+  /// unwinding produces no further (meaningless) errors. Nor does what is
+  /// missing where the lexer stopped at a limit (which it reported): the
+  /// text goes on there.
   Diagnostic& error(Span span, std::string message) {
-    if (aborted_) {
+    if (aborted_ || (peek().kind == TokenKind::EndOfFile && peek().stopped)) {
       discarded_ = Diagnostic{};
       return discarded_;
     }
