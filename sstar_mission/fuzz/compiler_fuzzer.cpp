@@ -12,7 +12,14 @@
 //    bookkeeping is exercised too);
 //  - a mission that compiles has unique instance ids, every edge joins two
 //    nodes of the graph and is listed in both nodes' links, and its plan
-//    names only instances it creates.
+//    names only instances it creates;
+//  - its plan, with and without the pseudo-behaviours, builds into an
+//    sstar_core network that has the catalog's representations and
+//    behaviours (each a behaviour that does nothing): no ConfigError, which
+//    would be a check the runtime makes and the compiler missed, and every
+//    planned instance is in the network under its id.
+// A token limit far below the input's size is also lexed and parsed both
+// ways, so that the lexer's stop at a limit is exercised.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -31,11 +38,37 @@ namespace {
 using namespace sstar::mission;
 
 Catalog* catalog = nullptr;
+sstar::BehaviourRegistry* registry = nullptr;
+
+/// Builds `plan` into a fresh network; aborts on anything a compiled
+/// mission should not meet.
+void buildNetwork(const NetworkPlan& plan) {
+  sstar::NetworkOptions o;
+  o.clock = std::make_shared<sstar::ManualClock>();
+  o.registry = registry;
+  o.workers = 1;
+  sstar::Network net(o);
+  fuzz::addCatalogRepresentations(*catalog, net);
+  Instantiated made;
+  try {
+    made = instantiate(plan, net);
+  } catch (const sstar::ConfigError& e) {
+    std::cerr << "a compiled mission does not build: " << e.what() << "\n";
+    std::abort();
+  }
+  if (made.instances.size() != plan.instances.size() || made.start == nullptr ||
+      made.end == nullptr)
+    std::abort();
+  for (const auto& i : plan.instances) {
+    if (net.instance(i.id) == nullptr) std::abort();
+  }
+}
 
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   catalog = sstar::mission::fuzz::thesisCatalog(/*with_figure9=*/true);
+  registry = sstar::mission::fuzz::registryOf(*catalog);
   return 0;
 }
 
@@ -55,15 +88,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     prev_end = t.span.end;
   }
 
-  for (size_t max_errors : {size_t{3}, size_t{100}}) {
-    Diagnostics first(src, max_errors), streamed(src, max_errors);
-    std::vector<Token> all = lex(src, first, limits);
-    (void)parse(all, first);
-    size_t count = 0;
-    (void)parse(src, streamed, limits, ParserLimits{}, &count);
-    if (count != all.size() || first.errorCount() != streamed.errorCount() ||
-        first.rendered() != streamed.rendered())
-      std::abort();
+  LexerLimits few_tokens = limits;
+  few_tokens.max_tokens = 1 + size / 16;
+  for (const LexerLimits* lexer : {&limits, &few_tokens}) {
+    for (size_t max_errors : {size_t{3}, size_t{100}}) {
+      Diagnostics first(src, max_errors), streamed(src, max_errors);
+      std::vector<Token> all = lex(src, first, *lexer);
+      (void)parse(all, first);
+      size_t count = 0;
+      (void)parse(src, streamed, *lexer, ParserLimits{}, &count);
+      if (count != all.size() || first.errorCount() != streamed.errorCount() ||
+          first.rendered() != streamed.rendered())
+        std::abort();
+    }
   }
 
   Diagnostics full(src);
@@ -113,6 +150,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (rule.sources.empty() || rule.targets.empty()) std::abort();
     }
     writeNetworkDot(sink, plan, *catalog);
+    buildNetwork(plan);
   }
   return 0;
 }
