@@ -577,10 +577,13 @@ void Network::expectInstance(std::string_view id) const noexcept {
 void Network::expectRule(BehaviourInstance* const* sources, size_t n_sources,
                          BehaviourInstance* const* others, size_t n_others) const noexcept {
   for (size_t i = 0; i < n_sources; ++i) {
+    if (sources[i] == nullptr) continue;
     __builtin_prefetch(&sources[i]->group_);
     sources[i]->status_.prefetchWatchers();
   }
-  for (size_t i = 0; i < n_others; ++i) __builtin_prefetch(&others[i]->group_);
+  for (size_t i = 0; i < n_others; ++i) {
+    if (others[i] != nullptr) __builtin_prefetch(&others[i]->group_);
+  }
 }
 
 namespace detail {

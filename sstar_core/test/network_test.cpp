@@ -54,6 +54,37 @@ TEST_F(NetworkTest, ExpectingAnInstanceChangesNothing) {
   EXPECT_THROW(f.add("Counter", "C7"), ConfigError);
 }
 
+// expectRule is a hint too: for instances with and without rules, null
+// ones, from another thread while rules are added, it changes nothing: the
+// rules added work as they would without it (TSan runs this too).
+TEST_F(NetworkTest, ExpectingARuleChangesNothing) {
+  auto& a = f.add("Counter", "A");
+  auto& b = f.add("Counter", "B");
+  BehaviourInstance* const sources[] = {&a, nullptr};
+  BehaviourInstance* const others[] = {&b, nullptr, &a};
+  f.net->expectRule(sources, 2, others, 3);
+  f.net->expectRule(nullptr, 0, nullptr, 0);
+  EXPECT_EQ(a.statusRepresentation().watcherCount(), 0u);
+  std::atomic<bool> done{false};
+  std::thread hinter([&] {
+    while (!done.load()) f.net->expectRule(sources, 2, others, 3);
+  });
+  TemporalRule r;
+  r.sources = {&a};
+  r.event = RuleEvent::Started;
+  r.action = RuleAction::Activate;
+  r.targets = {&b};
+  r.description = "A starts B";
+  for (int k = 0; k < 50; ++k) f.net->addRule(r);
+  done = true;
+  hinter.join();
+  EXPECT_EQ(a.statusRepresentation().watcherCount(), 50u);
+  EXPECT_EQ(b.statusRepresentation().watcherCount(), 0u);
+  f.net->activate(a);
+  f.net->waitIdle();
+  EXPECT_EQ(b.state(), BehaviourState::Running);
+}
+
 // A change wakes exactly the daemons watching it, and only live ones.
 TEST_F(NetworkTest, TriggersWakeOnlyLiveDaemons) {
   auto& c = f.add("Counter", "C");

@@ -122,7 +122,8 @@ class Network {
   /// starts fetching what it will look at of them (the rule's checks read
   /// each instance's group, and a source's status takes a watcher). In a big
   /// network the instances were made long before and are out of cache.
-  /// Changes nothing; the pointers are not dereferenced.
+  /// Changes nothing; the pointers are not dereferenced (null ones are
+  /// skipped).
   void expectRule(BehaviourInstance* const* sources, size_t n_sources,
                   BehaviourInstance* const* others, size_t n_others) const noexcept;
   /// Adds a temporal rule; throws ConfigError for an empty or foreign source/target.
