@@ -132,9 +132,10 @@ fuzz:
 	$(MAKE) --no-print-directory -j$(JOBS) $(FUZZ_DIR)/compiler_fuzzer $(FUZZ_DIR)/network_file_fuzzer
 	mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/network_corpus
 	$(FUZZ_DIR)/compiler_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
-	  -print_final_stats=1 $(FUZZ_DIR)/corpus sstar_mission/fuzz/corpus
+	  -artifact_prefix=$(FUZZ_DIR)/ -print_final_stats=1 $(FUZZ_DIR)/corpus sstar_mission/fuzz/corpus
 	$(FUZZ_DIR)/network_file_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -timeout=10 \
-	  -print_final_stats=1 $(FUZZ_DIR)/network_corpus sstar_mission/fuzz/network_corpus
+	  -artifact_prefix=$(FUZZ_DIR)/ -print_final_stats=1 $(FUZZ_DIR)/network_corpus \
+	  sstar_mission/fuzz/network_corpus
 
 clean:
 	rm -rf build devel build_asan devel_asan build_fuzz

@@ -35,7 +35,7 @@ add_library(sstar_mission_compiler
 target_include_directories(sstar_mission_compiler PUBLIC include)
 target_link_libraries(sstar_mission_compiler ${sstar_core_LIBRARIES} yaml-cpp)
 target_compile_features(sstar_mission_compiler PUBLIC cxx_std_17)
-# Optimised at -O3 (but in a Debug build): sstar_mission_bench compiles 1k to
+# Optimised at -O3, except in a Debug build: sstar_mission_bench compiles 1k to
 # 1M occurrences 1-3% faster than at -O2, measured side by side (link-time
 # optimisation, tried too, was 1-2% slower).
 target_compile_options(sstar_mission_compiler PRIVATE -Wall -Wextra $<$<NOT:$<CONFIG:Debug>>:-O3>)

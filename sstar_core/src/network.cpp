@@ -702,7 +702,7 @@ BehaviourInstance& Runtime::addInstance(const std::string& behaviour, const Inst
     throw ConfigError(where() +
                       ": a pseudo-behaviour ends the instant it starts and cannot be reactive");
   }
-  if (cfg.period && (cfg.period->count() <= 0 || *cfg.period > seconds(1e6))) {
+  if (cfg.period && (cfg.period->count() <= 0 || *cfg.period > seconds(kMaxDelaySeconds))) {
     throw ConfigError(where() + ": the period must be positive and at most 1e6 s");
   }
   // The numbers' slots too, for their inserts after the factory has run.
@@ -826,7 +826,7 @@ void Network::addRule(const TemporalRule& rule) {
     throw ConfigError("temporal rule '" + rule.description + "' has no source");
   if (rule.targets.empty())
     throw ConfigError("temporal rule '" + rule.description + "' has no target");
-  if (rule.delay.count() < 0 || rule.delay > seconds(1e6)) {
+  if (rule.delay.count() < 0 || rule.delay > seconds(kMaxDelaySeconds)) {
     throw ConfigError("temporal rule '" + rule.description +
                       "': the delay must be between 0 and 1e6 s");
   }

@@ -375,6 +375,62 @@ TEST(NetPlan, SupportingAndDefaultBehaviours) {
 }
 
 // 5.2.2: removing the Start/End pseudo-behaviours keeps what an observer sees.
+// What a rule may wait is bounded (sstar::kMaxDelaySeconds, 1e6 s): a
+// mission's delays are at most a day, an end-aligned list whose estimates
+// differ by more is an error, and where removing a pseudo-behaviour would
+// add delays past the bound, it stays; every plan builds.
+TEST(NetPlan, DelaysStayWithinWhatARuleMayWait) {
+  sstar::BehaviourRegistry registry;
+  for (auto m : {Timed::make("Tiny", 1.0, true), Timed::make("Big", 950000.0, true),
+                 Timed::make("Huge", 2e6, true), Timed::make("T", 1.0, false)}) {
+    registry.add(m, [](const sstar::InstanceConfig&) { return std::make_unique<Timed>(); });
+  }
+  const Catalog catalog = Catalog::fromRegistry(registry);
+  auto compile = [&](const std::string& text, std::string* errors = nullptr) {
+    SourceFile source("t.sstar", text);
+    Diagnostics diags(source);
+    CompileResult r = compileMission(source, catalog, diags);
+    if (errors != nullptr) *errors = diags.rendered();
+    return r;
+  };
+  std::string errors;
+  EXPECT_FALSE(compile("start Tiny() starts after 86401 T() end", &errors).ok);
+  EXPECT_NE(errors.find("the delay of 'starts after' must be at most a day"), std::string::npos)
+      << errors;
+  EXPECT_TRUE(compile("start Tiny() starts after 1440min T() end").ok);
+  // Reported once, though the phase is inlined twice.
+  CompileResult huge = compile("phase P { (Tiny(), Huge()] } start P; P end", &errors);
+  EXPECT_FALSE(huge.ok);
+  const std::string list_error = "their duration estimates differ by more than 1000000 s";
+  const size_t first = errors.find(list_error);
+  ASSERT_NE(first, std::string::npos) << errors;
+  EXPECT_EQ(errors.find(list_error, first + 1), std::string::npos) << errors;
+
+  // P's Start relays a day's delay to Tiny, which the list starts 949999 s
+  // later: together more than 1e6 s, so the optimiser keeps the relay.
+  CompileResult r = compile("phase P { (Tiny(), Big()] } start P starts after 86400 T() end");
+  ASSERT_TRUE(r.ok);
+  for (bool optimise : {false, true}) {
+    PlanOptions o;
+    o.optimise = optimise;
+    const NetworkPlan plan = planNetwork(r.graph, catalog, o);
+    EXPECT_NE(plan.find("P/start"), nullptr) << optimise;
+    for (const auto& rule : plan.rules) EXPECT_LE(rule.delay, sstar::kMaxDelaySeconds);
+    sstar::NetworkOptions no;
+    no.clock = std::make_shared<sstar::ManualClock>();
+    no.registry = &registry;
+    no.workers = 1;
+    sstar::Network net(no);
+    EXPECT_NO_THROW(instantiate(plan, net)) << optimise;
+  }
+  // With delays that fit, the relay goes (the bound is what keeps it above).
+  CompileResult fits = compile("phase P { (Tiny(), Big()] } start P starts after 1min T() end");
+  ASSERT_TRUE(fits.ok);
+  PlanOptions o;
+  o.optimise = true;
+  EXPECT_EQ(planNetwork(fits.graph, catalog, o).find("P/start"), nullptr);
+}
+
 TEST(NetPlan, OptimiseKeepsTheObservableOrdering) {
   const char* missions[] = {
       "start T(1); T(2s); T(500ms) end",

@@ -49,6 +49,10 @@ enum class RuleGuard : uint8_t {
   NotStarted,  ///< ... if a target has not started yet
 };
 
+/// The longest delay a rule may have, in seconds (Network::addRule refuses
+/// a longer one), and the longest period of an instance.
+constexpr double kMaxDelaySeconds = 1e6;
+
 struct TemporalRule {
   std::vector<BehaviourInstance*> sources;
   RuleEvent event = RuleEvent::Ended;

@@ -255,6 +255,10 @@ struct Mission {
   Sequence body;
   Span start_kw, end_kw;
   bool complete = false;  ///< both `start` and `end` were found
+  /// The lexer stopped at a limit (input size, token count), which it
+  /// reported: the tree ends where the text was cut, so it is not checked
+  /// (elaborate() reports nothing more and makes no graph).
+  bool stopped = false;
   /// How many calls, elements and definitions the parser numbered: the
   /// `index` of each is below these.
   uint32_t calls = 0, elements = 0, definitions = 0;

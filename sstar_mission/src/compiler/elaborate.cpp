@@ -27,6 +27,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "sstar_core/temporal.h"
 #include "sstar_mission/units.h"
 
 namespace sstar::mission {
@@ -47,6 +48,11 @@ bool atomic(const Element& e) {
 
 /// A group's extra nodes: the Phase/While node and its Start and End.
 constexpr uint64_t kGroupNodes = 3;
+
+/// The longest delay ('starts after') and ensure period a mission may write:
+/// a day, well inside what the runtime accepts (sstar::kMaxDelaySeconds),
+/// so that the delays the planner adds together stay inside it too.
+constexpr double kMaxDelay = 86400;
 
 struct Def {
   std::string name;
@@ -298,6 +304,13 @@ class Elaborator {
 
   ir::Graph run(const ast::Mission& m, ElaborateStats* stats) {
     mission_ = &m;
+    if (m.stopped) {
+      // Cut off at a limit: what is missing where it was cut would be
+      // reported as the mission's own mistakes.
+      ir::Graph none;
+      none.source_name = diags_.source().name();
+      return none;
+    }
     // The side tables, indexed by the numbers the parser gave the nodes.
     calls_.resize(m.calls);
     use_binding_.assign(m.elements, nullptr);
@@ -588,6 +601,8 @@ class Elaborator {
                          "the delay of 'starts after': " + error);
           } else if (*v < 0) {
             diags_.error(e.delay->span, "the delay of 'starts after' cannot be negative");
+          } else if (!(*v <= kMaxDelay)) {
+            diags_.error(e.delay->span, "the delay of 'starts after' must be at most a day");
           }
         }
         return addSat(operand(*e.items[0]), operand(*e.items[1]));
@@ -933,7 +948,7 @@ class Elaborator {
       auto v = convertUnit(c.period->value, c.period->unit, "s", error);
       if (!v) {
         diags_.error(c.period->span, "the period of the ensure clause: " + error);
-      } else if (!(*v > 0) || *v > 86400) {
+      } else if (!(*v > 0) || *v > kMaxDelay) {
         diags_.error(c.period->span, "the period of the ensure clause must be more than 0 s and "
                                      "at most a day");
       } else {
@@ -1370,11 +1385,23 @@ class Elaborator {
     Few<ir::NodeId> finite, continuous;
     for (ir::NodeId n : nodes) (terminates(n) ? finite : continuous).push_back(n);
     bool stagger = finite.size() >= 2;
-    double longest = 0;
+    double longest = 0, shortest = std::numeric_limits<double>::infinity();
     for (ir::NodeId n : finite) {
       const auto& est = g_->node(n).duration_estimate;
       if (!est) stagger = false;
       longest = std::max(longest, est.value_or(0));
+      shortest = std::min(shortest, est.value_or(0));
+    }
+    if (stagger && longest - shortest > sstar::kMaxDelaySeconds) {
+      // Manifests may estimate up to a year; a rule waits at most 1e6 s.
+      // Reported once, however often the list is inlined.
+      if (overlong_lists_.insert(&e).second) {
+        diags_.error(e.span, "this end-aligned list cannot start its members so that they end "
+                             "together: their duration estimates differ by more than " +
+                                 std::to_string(static_cast<long long>(sstar::kMaxDelaySeconds)) +
+                                 " s, the longest delay a rule can have");
+      }
+      stagger = false;
     }
     if (stagger) {
       // Start the shorter ones later, so that all finish together (DESIGN 3.1).
@@ -1586,6 +1613,7 @@ class Elaborator {
   /// (Known::prohibited).
   std::vector<ir::NodeId> candidates_;
   std::unordered_set<const Element*> warned_stuck_;
+  std::unordered_set<const Element*> overlong_lists_;  ///< reported (lowerEndList)
   size_t uses_ = 0;
   bool oversized_reported_ = false;
 };

@@ -258,6 +258,7 @@ Lexer::Lexer(const SourceFile& source, Diagnostics* diags, const LexerLimits& li
 
 inline void Lexer::make(Token& t, TokenKind kind, uint32_t begin) const {
   t.kind = kind;
+  t.stopped = false;
   t.span = {begin, pos_};
   t.text = text_.substr(begin, pos_ - begin);
   t.number = 0;

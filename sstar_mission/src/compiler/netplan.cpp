@@ -640,6 +640,8 @@ size_t removePseudoBehaviours(NetworkPlan& plan) {
         bool sole = r.sources.size() == 1;
         if (sole) {
           if (a.delay > 0 && r.action != sstar::RuleAction::Activate) ok = false;
+          // The delays add up; past what a rule may wait, the relay stays.
+          if (!(r.delay + a.delay <= sstar::kMaxDelaySeconds)) ok = false;
         } else if (!(a.event == sstar::RuleEvent::Ended && r.event == sstar::RuleEvent::Ended &&
                      a.delay == 0 && a.unless_activated.empty())) {
           ok = false;

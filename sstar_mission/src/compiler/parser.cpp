@@ -231,6 +231,7 @@ class Parser {
   /// The whole file, with the arena and counts the tree needs.
   Mission parse() {
     Mission m = mission();
+    m.stopped = peek().kind == TokenKind::EndOfFile && peek().stopped;
     m.arena = arena_;
     m.calls = calls_;
     m.elements = elements_;
@@ -358,9 +359,11 @@ class Parser {
   /// A syntax error; once parsing has stopped at the nesting bound, the
   /// unwinding produces no further (meaningless) errors. Nor does what is
   /// missing where the lexer stopped at a limit (which it reported): the
-  /// text goes on there.
+  /// text goes on there. An error about what was read before (a predicate
+  /// that ends there) is still one.
   Diagnostic& error(Span span, std::string message) {
-    if (aborted_ || (peek().kind == TokenKind::EndOfFile && peek().stopped)) {
+    if (aborted_ || (peek().kind == TokenKind::EndOfFile && peek().stopped &&
+                     span.begin >= afterPrevious().begin)) {
       discarded_ = Diagnostic{};
       return discarded_;
     }
