@@ -266,13 +266,10 @@ inline void Lexer::make(Token& t, TokenKind kind, uint32_t begin) const {
   t.unit_span = {};
 }
 
-void Lexer::finish(Token& t, uint32_t at, bool stopped) {
-  ++count_;
+void Lexer::finish(uint32_t at) {
   pos_ = at;
   make(eof_, TokenKind::EndOfFile, at);
-  eof_.stopped = stopped;
   done_ = true;
-  t = eof_;
 }
 
 void Lexer::next(Token& t) {
@@ -286,7 +283,10 @@ void Lexer::next(Token& t) {
       diags_->error(Span::at(0), "mission is " + std::to_string(text_.size()) + " bytes; at most " +
                                      std::to_string(limits_.max_input_bytes) + " are accepted");
     }
-    finish(t, 0, true);
+    ++count_;
+    finish(0);
+    eof_.stopped = true;
+    t = eof_;
     return;
   }
   const uint32_t size = static_cast<uint32_t>(text_.size());
@@ -300,7 +300,10 @@ void Lexer::next(Token& t) {
         diags_->error(Span::at(pos_),
                       "more than " + std::to_string(limits_.max_tokens) + " tokens; stopping here");
       }
-      finish(t, size, true);
+      ++count_;
+      finish(static_cast<uint32_t>(text_.size()));
+      eof_.stopped = true;
+      t = eof_;
       return;
     }
     const char c = text_[pos_];
@@ -319,7 +322,9 @@ void Lexer::next(Token& t) {
     last_ = t.kind;
     return;
   }
-  finish(t, size, false);
+  ++count_;
+  finish(static_cast<uint32_t>(text_.size()));
+  t = eof_;
 }
 
 // Whitespace and comments: `// ...` to the end of the line, `/* ... */`.
