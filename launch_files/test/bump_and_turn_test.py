@@ -57,7 +57,7 @@ class BumpAndTurnTest(unittest.TestCase):
                                  status_sub.get_num_connections() > 0))
         with open(rospy.get_param("~mission_file")) as f:
             pub.publish(String(f.read()))
-        final = mission_end(statuses, timeout=duration + 120)
+        final = mission_end(statuses, timeout=duration + 120, trace=trace)
         self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
 
@@ -69,7 +69,19 @@ class BumpAndTurnTest(unittest.TestCase):
 
         wander_start = changes("Wander", BehaviourStatus.RUNNING)
         wander_end = changes("Wander", BehaviourStatus.SUCCEEDED)
-        self.assertTrue(wander_start and wander_end, "Wander did not run and end")
+        if not (wander_start and wander_end):
+            # Say what happened instead: Wander's every trace line, gaps in
+            # the trace, Collide's runs and the bumpers.
+            seqs = [e.seq for e in trace]
+            gaps = [(a, b) for a, b in zip(seqs, seqs[1:]) if b != a + 1]
+            self.fail("Wander did not run and end: Wander %s; trace %d events, seq %s..%s, "
+                      "gaps %s; Collide %s; bumpers %s" % (
+                          [(round(e.stamp.to_sec(), 2), e.from_state, e.to_state, e.inhibitions,
+                            e.note) for e in trace if e.instance == "Wander"],
+                          len(trace), seqs[:1], seqs[-1:], gaps[:10],
+                          [(round(e.stamp.to_sec(), 2), e.from_state, e.to_state) for e in trace
+                           if e.instance == "executive/Collide"][:20],
+                          bumpers[:10]))
         self.assertAlmostEqual(wander_end[0] - wander_start[0], duration, delta=1.0)
 
         # Each Collide run: after a press, with Wander inhibited meanwhile.

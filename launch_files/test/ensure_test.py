@@ -15,7 +15,8 @@ the exceptions, the bumpers and the ground truth:
 - the mission succeeds (an exception does not end it, 5.2.3);
 - the rover came closer than 10 cm (a bumper press on the crate) and W1
   recorded predicate-failed exceptions for it, each while W1 ran, each
-  with the MIN_PROXIMITY value that failed (below 0.1 m).
+  with the MIN_PROXIMITY value that failed (below 0.1 m), each with the
+  rover at the crate (ground truth, within ~at_obstacle metres of it).
 """
 import math
 import unittest
@@ -37,6 +38,7 @@ class EnsureTest(unittest.TestCase):
         obstacle = rospy.get_param("~obstacle")  # [x, y], world frame
         reach = rospy.get_param("~reach", 1.6)
         near = rospy.get_param("~near", 1.0)
+        at_obstacle = rospy.get_param("~at_obstacle", 0.9)
         trace, statuses, exceptions, truth, presses = [], [], [], [], []
         pressed = [False]
 
@@ -58,7 +60,8 @@ class EnsureTest(unittest.TestCase):
                                  all(s.get_num_connections() > 0 for s in subs)))
         with open(rospy.get_param("~mission_file")) as f:
             pub.publish(String(f.read()))
-        final = mission_end(statuses, timeout=rospy.get_param("~timeout", 300.0))
+        final = mission_end(statuses, timeout=rospy.get_param("~timeout", 300.0), trace=trace,
+                            exceptions=exceptions)
         self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
 
@@ -105,10 +108,23 @@ class EnsureTest(unittest.TestCase):
                 values = {v.name: v.number for v in e.values}
                 self.assertIn("MIN_PROXIMITY", values, e.values)
                 self.assertLess(values["MIN_PROXIMITY"], 0.1, e.values)
-            # Each came with the rover at the crate: within a second of a press.
+            # Each came with the rover at the crate (ground truth): a sonar
+            # hears it closer than 10 cm when the rover's origin is within
+            # 0.63 m of the crate's centre (sonars up to 0.25 m from the
+            # origin, the crate's corners 0.28 m from its centre), plus
+            # what the rover drives while a reading ages (~at_obstacle in
+            # all; runs here measured up to 0.62 m). Not "within a second
+            # of a press": after a press Collide backs off and turns and
+            # GoTo heads back in, so a crate 5 cm away may be heard seconds
+            # from any press.
             for e in failed:
                 t = e.stamp.to_sec()
-                self.assertTrue(any(abs(p - t) < 1.5 for p in presses), (t, presses))
+                at = min(truth, key=lambda s: abs(s[0] - t))
+                gap = math.hypot(obstacle[0] - at[1], obstacle[1] - at[2])
+                self.assertLess(gap, at_obstacle,
+                                "a predicate-failed exception at %.2f s with the rover at (%.2f, "
+                                "%.2f), %.2f m from the crate; presses %s" %
+                                (t, at[1], at[2], gap, presses))
 
 
 if __name__ == "__main__":

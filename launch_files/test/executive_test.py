@@ -63,6 +63,13 @@ class ExecutiveTest(unittest.TestCase):
         self.assertAlmostEqual(done.progress, 1.0)
         x1, y1 = self.position()
         self.assertAlmostEqual(math.hypot(x1 - x0, y1 - y0), 0.5, delta=0.05)
+        # The end status counts the trace up to the mission's last transitions
+        # (which may arrive after it, on their own connection).
+        self.assertGreater(done.trace_seq, 0)
+        self.assertTrue(wait_for(lambda: self.traces and self.traces[-1].seq >= done.trace_seq))
+        turn_end = [t.seq for t in self.traces
+                    if t.instance == "Turn" and t.to_state == BehaviourStatus.SUCCEEDED]
+        self.assertTrue(turn_end and turn_end[0] <= done.trace_seq, (turn_end, done.trace_seq))
         # The trace shows both instances running and ending, in order.
         ends = [t.instance for t in self.traces if t.to_state == BehaviourStatus.SUCCEEDED]
         self.assertLess(ends.index("MoveForward"), ends.index("Turn"))

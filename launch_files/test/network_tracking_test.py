@@ -61,7 +61,7 @@ class NetworkTrackingTest(unittest.TestCase):
                                  all(s.get_num_connections() > 0 for s in subs)))
         with open(rospy.get_param("~network_file")) as f:
             pub.publish(String(f.read()))
-        final = mission_end(statuses, timeout=rospy.get_param("~timeout", 400.0))
+        final = mission_end(statuses, timeout=rospy.get_param("~timeout", 400.0), trace=trace)
         self.assertIsNotNone(final, "the network did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
         self.assertEqual(final.message, "until TargetList.analysed == TargetList.count")

@@ -63,7 +63,7 @@ class PanoramaTest(unittest.TestCase):
                                  all(s.get_num_connections() > 0 for s in subs[:3])))
         with open(rospy.get_param("~mission_file")) as f:
             pub.publish(String(f.read()))
-        final = mission_end(statuses, timeout=400)
+        final = mission_end(statuses, timeout=400, trace=trace, exceptions=exceptions)
         self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
         rospy.sleep(0.5)  # the last mirrors

@@ -54,7 +54,7 @@ class TrackingTest(unittest.TestCase):
                                  status_sub.get_num_connections() > 0))
         with open(rospy.get_param("~mission_file")) as f:
             pub.publish(String(f.read()))
-        final = mission_end(statuses, timeout=timeout)
+        final = mission_end(statuses, timeout=timeout, trace=trace)
         self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
 

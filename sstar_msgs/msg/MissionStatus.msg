@@ -27,3 +27,7 @@ string[] phases           # ids of the phases around the running instances, oute
 string[] whiles           # ids of the while blocks executing now, outermost first
 uint32 exceptions         # number of exceptions raised so far
 string message            # human-readable summary of the status; may be empty
+uint64 trace_seq           # `seq` of the last TraceEvent the executive published before this
+                           # status (0 = none yet). Topics arrive independently: a subscriber
+                           # has every transition up to this status once it has the TraceEvent
+                           # with this seq (e.g. a mission's last ones, after its end status)

@@ -3,7 +3,8 @@
 # Published by the executive node (sstar_mission) for every transition, in
 # order; a gap in `seq` means events were lost.
 
-uint64 seq          # event sequence number, from 1, contiguous over the mission
+uint64 seq          # event sequence number, from 1, contiguous over the executive's lifetime
+                    # (its own supporting and default behaviours' events included)
 time stamp          # when the transition happened
 string instance     # behaviour instance id (see BehaviourStatus.instance)
 uint8 from_state    # state before the transition (a BehaviourStatus state constant)

@@ -151,9 +151,11 @@ sstar_msgs::BehaviourStatus toMsg(const sstar::BehaviourInstance& inst, uint64_t
   return m;
 }
 
-sstar_msgs::MissionStatus toMsg(const MissionReport& r, const ros::Time& now) {
+/// `trace_seq`: the seq of the last trace event published so far.
+sstar_msgs::MissionStatus toMsg(const MissionReport& r, const ros::Time& now, uint64_t trace_seq) {
   sstar_msgs::MissionStatus m;
   m.header.stamp = now;
+  m.trace_seq = trace_seq;
   m.mission = r.name;
   m.mission_id = r.mission_id;
   m.state = static_cast<uint8_t>(r.state);
@@ -1060,7 +1062,7 @@ class ExecutiveNode {
     if (r.state == MissionState::Rejected) {
       sstar_msgs::ExecuteMissionResult res;
       res.outcome = sstar_msgs::MissionStatus::REJECTED;
-      res.status = toMsg(r, toRos(clock_->now()));
+      res.status = toMsg(r, toRos(clock_->now()), trace_seq_);
       action_.setAborted(res, "the mission does not compile");
     }
   }
@@ -1071,13 +1073,13 @@ class ExecutiveNode {
   }
 
   void onMission(const MissionReport& r) {
-    mission_status_pub_.publish(toMsg(r, toRos(clock_->now())));
+    mission_status_pub_.publish(toMsg(r, toRos(clock_->now()), trace_seq_));
     last_status_ = r;
     if (r.mission_id == action_mission_ && action_.isActive() && sstar::mission::finished(r.state) &&
         r.state != MissionState::Rejected) {
       sstar_msgs::ExecuteMissionResult res;
       res.outcome = static_cast<uint8_t>(r.state);
-      res.status = toMsg(r, toRos(clock_->now()));
+      res.status = toMsg(r, toRos(clock_->now()), trace_seq_);
       res.duration = sstar::toSeconds(r.ended - r.started);
       for (const auto& e : exec_->missionExceptions()) res.exceptions.push_back(toMsg(e));
       if (r.state == MissionState::Succeeded) {
@@ -1109,13 +1111,13 @@ class ExecutiveNode {
                          r.running != last_status_.running || r.exceptions != last_status_.exceptions;
     if (!changed) return;
     last_status_ = r;
-    mission_status_pub_.publish(toMsg(r, toRos(clock_->now())));
+    mission_status_pub_.publish(toMsg(r, toRos(clock_->now()), trace_seq_));
     if (action_.isActive() && r.mission_id == action_mission_) {
       sstar_msgs::ExecuteMissionFeedback fb;
       fb.progress = static_cast<float>(r.progress());
       fb.running = r.running;
       fb.exceptions = static_cast<uint32_t>(r.exceptions);
-      fb.status = toMsg(r, toRos(clock_->now()));
+      fb.status = toMsg(r, toRos(clock_->now()), trace_seq_);
       action_.publishFeedback(fb);
     }
     markers_dirty_ = true;
