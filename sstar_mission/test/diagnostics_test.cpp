@@ -38,6 +38,31 @@ TEST(Diagnostics, CaretAtEndOfFileAndTabs) {
   EXPECT_EQ(d.rendered(), "m:2:4: error: expected ')'\n    \tA(\n    \t  ^\n");
 }
 
+// The line index: every line start, wherever the newlines are.
+TEST(SourceFile, LinesAndColumns) {
+  const SourceFile empty("e", "");
+  EXPECT_EQ(empty.lineCol(0).line, 1u);
+  EXPECT_EQ(empty.line(1), "");
+  EXPECT_EQ(empty.line(2), "");
+  const SourceFile one("o", "abc");
+  EXPECT_EQ(one.lineCol(2).line, 1u);
+  EXPECT_EQ(one.lineCol(2).column, 3u);
+  EXPECT_EQ(one.line(1), "abc");
+  const SourceFile src("s", "\nab\r\n\ncd\n");
+  EXPECT_EQ(src.lineCol(0).line, 1u);
+  EXPECT_EQ(src.lineCol(1).line, 2u);
+  EXPECT_EQ(src.lineCol(2).column, 2u);
+  EXPECT_EQ(src.lineCol(4).line, 2u);  // the '\n' ends line 2
+  EXPECT_EQ(src.lineCol(5).line, 3u);
+  EXPECT_EQ(src.lineCol(6).line, 4u);
+  EXPECT_EQ(src.lineCol(9).line, 5u);  // after the last '\n': an empty line 5
+  EXPECT_EQ(src.line(2), "ab");
+  EXPECT_EQ(src.line(3), "");
+  EXPECT_EQ(src.line(4), "cd");
+  EXPECT_EQ(src.line(5), "");
+  EXPECT_EQ(src.line(6), "");
+}
+
 TEST(DidYouMean, SuggestsCloseNamesOnly) {
   std::vector<std::string> names{"B_GoToTargetBehaviour", "B_TrackTargetBehaviour", "MIN_PROXIMITY",
                                  "W1"};

@@ -78,7 +78,7 @@ TEST(Parser, Figure9Shape) {
   EXPECT_EQ(w.ensure.predicate->kind, ast::Predicate::Kind::And);
   const ast::Element& list = *p.mission.body.items[0]->phase->body.items[1];
   EXPECT_EQ(list.kind, Element::Kind::StartList);
-  EXPECT_EQ(list.items.size(), 3u);
+  EXPECT_EQ(list.group.items.size(), 3u);
 }
 
 // An element's kinds share storage (ast.h): a new element reads as empty
@@ -89,12 +89,13 @@ TEST(Parser, ElementMembersOfEachKind) {
   EXPECT_TRUE(fresh.call.name.words.empty());
   EXPECT_TRUE(fresh.call.args.empty());
   EXPECT_TRUE(fresh.use.words.empty());
-  EXPECT_TRUE(fresh.items.empty());
+  EXPECT_TRUE(fresh.group.items.empty());
   EXPECT_EQ(fresh.phase, nullptr);
   EXPECT_EQ(fresh.while_block, nullptr);
-  EXPECT_EQ(fresh.delay, nullptr);
-  EXPECT_EQ(fresh.open.begin, 0u);
-  EXPECT_EQ(fresh.close.end, 0u);
+  EXPECT_EQ(fresh.group.delay, nullptr);
+  EXPECT_EQ(fresh.group.open.begin, 0u);
+  EXPECT_EQ(fresh.group.close.end, 0u);
+  EXPECT_EQ(fresh.index, 0u);
 
   Parsed p(
       "start phase P { a(1) } while W { P } ensure (!b()); W; [c(), d()); "
@@ -104,32 +105,48 @@ TEST(Parser, ElementMembersOfEachKind) {
   ASSERT_EQ(items.size(), 6u);
   ASSERT_EQ(items[0]->kind, Element::Kind::Phase);
   ASSERT_NE(items[0]->phase, nullptr);
-  EXPECT_EQ(items[0]->while_block, nullptr);
   EXPECT_EQ(items[0]->phase->name.text(), "P");
   ASSERT_EQ(items[1]->kind, Element::Kind::While);
-  EXPECT_EQ(items[1]->phase, nullptr);
   ASSERT_NE(items[1]->while_block, nullptr);
   EXPECT_EQ(items[1]->while_block->body.items[0]->use.text(), "P");
   ASSERT_EQ(items[2]->kind, Element::Kind::Use);
   EXPECT_EQ(items[2]->use.text(), "W");
   ASSERT_EQ(items[3]->kind, Element::Kind::StartList);
-  ASSERT_EQ(items[3]->items.size(), 2u);
-  EXPECT_EQ(items[3]->items[1]->call.name.text(), "d");
-  EXPECT_EQ(p.source.slice(items[3]->open), "[");
-  EXPECT_EQ(p.source.slice(items[3]->close), ")");
+  ASSERT_EQ(items[3]->group.items.size(), 2u);
+  EXPECT_EQ(items[3]->group.items[1]->call.name.text(), "d");
+  EXPECT_EQ(p.source.slice(items[3]->group.open), "[");
+  EXPECT_EQ(p.source.slice(items[3]->group.close), ")");
   ASSERT_EQ(items[4]->kind, Element::Kind::Binary);
   EXPECT_EQ(items[4]->connector, ast::Connector::StartsAfter);
-  EXPECT_EQ(p.source.slice(items[4]->connector_span), "starts after");
-  ASSERT_TRUE(items[4]->delay);
-  EXPECT_EQ(items[4]->delay->value, 3);
-  ASSERT_EQ(items[4]->items.size(), 2u);
-  EXPECT_EQ(items[4]->items[0]->call.name.text(), "e");
+  EXPECT_EQ(p.source.slice(items[4]->group.connector_span), "starts after");
+  ASSERT_TRUE(items[4]->group.delay);
+  EXPECT_EQ(items[4]->group.delay->value, 3);
+  ASSERT_EQ(items[4]->group.items.size(), 2u);
+  EXPECT_EQ(items[4]->group.items[0]->call.name.text(), "e");
   ASSERT_EQ(items[5]->kind, Element::Kind::Call);
   EXPECT_EQ(items[5]->call.name.text(), "go");
   ASSERT_EQ(items[5]->call.args.size(), 2u);
   EXPECT_EQ(items[5]->call.args[0].number.value, 2);
   EXPECT_EQ(items[5]->call.args[1].field, "y");
   EXPECT_EQ(p.source.slice(items[5]->call.close), ")");
+  EXPECT_EQ(p.source.slice(items[5]->span), "go(2, X.y)");
+
+  // Calls are numbered in the order they are read, ensure behaviours
+  // included (a(1) 0, b() 1, c() 2, d() 3, e() 4, f() 5, go() 6), and uses
+  // on their own (P in W 0, W 1): the elaborator's tables go by them.
+  EXPECT_EQ(p.mission.calls, 7u);
+  EXPECT_EQ(p.mission.uses, 2u);
+  EXPECT_EQ(items[0]->phase->body.items[0]->index, 0u);
+  const ast::EnsureBehaviour& b = items[1]->while_block->ensure.behaviours[0];
+  EXPECT_EQ(b.index, 1u);
+  EXPECT_EQ(p.source.slice(b.call_span), "b()");
+  EXPECT_EQ(p.source.slice(b.span), "!b()");
+  EXPECT_EQ(items[3]->group.items[1]->index, 3u);
+  EXPECT_EQ(items[4]->group.items[0]->index, 4u);
+  EXPECT_EQ(items[4]->group.items[1]->index, 5u);
+  EXPECT_EQ(items[5]->index, 6u);
+  EXPECT_EQ(items[1]->while_block->body.items[0]->index, 0u);
+  EXPECT_EQ(items[2]->index, 1u);
 }
 
 TEST(Parser, MultiWordNamesAndJuxtaposedUses) {
@@ -146,8 +163,8 @@ TEST(Parser, MultiWordNamesAndJuxtaposedUses) {
   ASSERT_EQ(approach.size(), 1u);
   EXPECT_EQ(approach[0]->kind, Element::Kind::Binary);
   EXPECT_EQ(approach[0]->connector, ast::Connector::Within);
-  EXPECT_EQ(approach[0]->items[0]->call.name.text(), "goto landmark");
-  EXPECT_EQ(approach[0]->items[1]->call.name.text(), "track landmark");
+  EXPECT_EQ(approach[0]->group.items[0]->call.name.text(), "goto landmark");
+  EXPECT_EQ(approach[0]->group.items[1]->call.name.text(), "track landmark");
   // THE_MISSION { while W1{ WHERE_AM_I MAKE_PANORAMA } ensure (speed==0) APPROACH_TARGET while ...}
   const auto& mission = items[4]->while_block->body.items;
   ASSERT_EQ(mission.size(), 3u);
@@ -184,14 +201,14 @@ TEST(Parser, EveryConnectorLeftAssociative) {
     ASSERT_EQ(items[k]->kind, Element::Kind::Binary) << k;
     EXPECT_EQ(items[k]->connector, expected[k]) << k;
   }
-  ASSERT_TRUE(items[3]->delay);
-  EXPECT_EQ(items[3]->delay->value, 2);
-  EXPECT_EQ(items[3]->delay->unit, "s");
-  EXPECT_FALSE(items[6]->delay);
+  ASSERT_TRUE(items[3]->group.delay);
+  EXPECT_EQ(items[3]->group.delay->value, 2);
+  EXPECT_EQ(items[3]->group.delay->unit, "s");
+  EXPECT_FALSE(items[6]->group.delay);
   // (x within y) starts with z
   EXPECT_EQ(items[7]->connector, ast::Connector::StartsWith);
-  EXPECT_EQ(items[7]->items[0]->kind, Element::Kind::Binary);
-  EXPECT_EQ(items[7]->items[0]->connector, ast::Connector::Within);
+  EXPECT_EQ(items[7]->group.items[0]->kind, Element::Kind::Binary);
+  EXPECT_EQ(items[7]->group.items[0]->connector, ast::Connector::Within);
 }
 
 TEST(Parser, ArgumentsEmptySlotsUnitsAndFields) {

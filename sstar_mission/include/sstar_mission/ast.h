@@ -123,13 +123,16 @@ static_assert(sizeof(Arg) == 80, "a number and a name share storage");
 static_assert(std::is_trivially_destructible_v<Arg> && std::is_trivially_copyable_v<Arg>,
               "kept in the arena");
 
+/// A behaviour call: its name, its arguments and the ')'. Where it is in the
+/// source is its element's span (or its ensure behaviour's call_span), and
+/// its number (for the elaborator's tables) its element's or ensure
+/// behaviour's index: a mission of a million calls has a million of these.
 struct Call {
   Name name;
   List<Arg> args;
-  Span span;   ///< name to ')'
-  Span close;  ///< the ')'
-  uint32_t index = 0;  ///< the call's number in the file (parse order), for the elaborator's tables
+  Span close;  ///< the ')' (where it should be, if missing)
 };
+static_assert(sizeof(Call) == 48, "a name, a list and a span");
 
 enum class Connector : uint8_t { StartsWith, Within, During, StartsAfter, EndsWith, EndsDuring };
 const char* connectorText(Connector c);  ///< "starts with", "within", ...
@@ -139,49 +142,52 @@ struct PhaseDef;
 struct WhileDef;
 struct Element;
 using ElementPtr = Element*;
-
 /// An element of a sequence: a behaviour call, a use of a phase or while, a
 /// list, a binary connector, or an inline phase or while definition (which
 /// is used where it stands).
 ///
 /// Only the members of the element's kind may be read: most elements of a
 /// big mission are calls, and the other kinds' members share storage with a
-/// call's or with each other's (an element is 96 bytes, not 168; a mission of
-/// a million calls has one and a half million elements). A new element reads
-/// as empty through every member: the constructor value-initialises the
-/// largest member of each union, which zeroes all of its bytes.
+/// call's (an element is 64 bytes, not 168; a mission of a million calls
+/// has one and a half million elements, and the elaborator reads them
+/// twice). A new element reads as empty through every member: the
+/// constructor value-initialises the call, the largest member, which zeroes
+/// all of the union's bytes.
 struct Element {
   enum class Kind : uint8_t { Call, Use, StartList, EndList, Binary, Phase, While };
+  /// Lists and Binary.
+  struct Group {
+    List<Element*> items;  ///< lists: members; Binary: {lhs, rhs}
+    union {
+      Span open;            ///< lists: the '[' or '('
+      Span connector_span;  ///< Binary
+    };
+    union {
+      Span close;  ///< lists: the ')' or ']'
+      /// Binary StartsAfter: the optional time (in the arena; a pointer,
+      /// not an optional, as most elements have none).
+      const Number* delay;
+    };
+  };
   Kind kind = Kind::Call;
   Connector connector = Connector::StartsWith;  ///< Binary
   /// A ';' separates it from the element before it in its sequence (the
   /// thesis's rule for top-level whiles applies only to juxtaposed ones).
   bool after_semicolon = false;
-  uint32_t index = 0;  ///< the element's number in the file (parse order)
+  /// Call: the call's number in the file (parse order, Mission::calls);
+  /// Use: the use's (Mission::uses); the elaborator's tables go by them.
+  uint32_t index = 0;
   Span span;
   union {
-    Call call;               ///< Call
-    Name use;                ///< Use (one word)
-    List<ElementPtr> items;  ///< lists: members; Binary: {lhs, rhs}
-  };
-  union {
+    Call call;            ///< Call
+    Name use;             ///< Use (one word)
+    Group group;          ///< StartList, EndList, Binary
     PhaseDef* phase;      ///< Phase
-    Span connector_span;  ///< Binary
-    Span open;            ///< lists: the '[' or '('
-  };
-  union {
     WhileDef* while_block;  ///< While
-    /// Binary StartsAfter: the optional time (in the arena; a pointer, not
-    /// an optional, as most elements have none).
-    const Number* delay;
-    Span close;  ///< lists: the ')' or ']'
   };
-  Element() : call(), phase(), while_block() {}
+  Element() : call() {}
 };
-static_assert(sizeof(Element) == 96, "an element is a call's size and two words more");
-static_assert(std::is_trivially_destructible_v<Element> && std::is_trivially_copyable_v<Element>,
-              "kept in the arena");
-
+static_assert(sizeof(Element) == 64, "an element is a call's size and two words more");
 /// Elements separated by ';' (or juxtaposed after a phase/while use or a
 /// definition, as the thesis's printed missions do).
 struct Sequence {
@@ -220,7 +226,9 @@ const char* opText(Predicate::Op op);
 struct EnsureBehaviour {
   Call call;
   bool prohibited = false;
-  Span span;  ///< including the '!'
+  uint32_t index = 0;  ///< the call's number in the file (as Element::index for a call)
+  Span span;       ///< including the '!'
+  Span call_span;  ///< name to ')'
 };
 
 struct EnsureClause {
@@ -259,9 +267,9 @@ struct Mission {
   /// reported: the tree ends where the text was cut, so it is not checked
   /// (elaborate() reports nothing more and makes no graph).
   bool stopped = false;
-  /// How many calls, elements and definitions the parser numbered: the
-  /// `index` of each is below these.
-  uint32_t calls = 0, elements = 0, definitions = 0;
+  /// How many calls, uses, elements and definitions the parser read: the
+  /// `index` of each call, use and definition is below its count.
+  uint32_t calls = 0, uses = 0, elements = 0, definitions = 0;
   /// Where the nodes are.
   std::shared_ptr<Arena> arena;
 };

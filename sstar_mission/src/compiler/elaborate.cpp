@@ -313,7 +313,7 @@ class Elaborator {
     }
     // The side tables, indexed by the numbers the parser gave the nodes.
     calls_.resize(m.calls);
-    use_binding_.assign(m.elements, nullptr);
+    use_binding_.assign(m.uses, nullptr);
     def_of_ast_.assign(m.definitions, nullptr);
     ensures_.resize(m.definitions);
     table_.reserve(m.definitions);
@@ -410,7 +410,7 @@ class Elaborator {
       case Element::Kind::StartList:
       case Element::Kind::EndList:
       case Element::Kind::Binary:
-        for (const auto& i : e.items) collect(*i);
+        for (const auto& i : e.group.items) collect(*i);
         break;
       default:
         break;
@@ -582,30 +582,31 @@ class Elaborator {
     (void)top_level;
     switch (e.kind) {
       case Element::Kind::Call:
-        resolveCall(e.call);
+        resolveCall(e.call, e.index);
         return 1;
       case Element::Kind::Use:
         return checkUse(e);
       case Element::Kind::StartList:
       case Element::Kind::EndList: {
         uint64_t n = 0;
-        for (const auto& i : e.items) n = addSat(n, operand(*i));
+        for (const auto& i : e.group.items) n = addSat(n, operand(*i));
         return n;
       }
       case Element::Kind::Binary: {
-        if (e.connector == ast::Connector::StartsAfter && e.delay) {
+        if (e.connector == ast::Connector::StartsAfter && e.group.delay) {
+          const ast::Number& delay = *e.group.delay;
           std::string error;
-          auto v = convertUnit(e.delay->value, e.delay->unit, "s", error);
+          auto v = convertUnit(delay.value, delay.unit, "s", error);
           if (!v) {
-            diags_.error(e.delay->unit.empty() ? e.delay->span : e.delay->unit_span,
+            diags_.error(delay.unit.empty() ? delay.span : delay.unit_span,
                          "the delay of 'starts after': " + error);
           } else if (*v < 0) {
-            diags_.error(e.delay->span, "the delay of 'starts after' cannot be negative");
+            diags_.error(delay.span, "the delay of 'starts after' cannot be negative");
           } else if (!(*v <= kMaxDelay)) {
-            diags_.error(e.delay->span, "the delay of 'starts after' must be at most a day");
+            diags_.error(delay.span, "the delay of 'starts after' must be at most a day");
           }
         }
-        return addSat(operand(*e.items[0]), operand(*e.items[1]));
+        return addSat(operand(*e.group.items[0]), operand(*e.group.items[1]));
       }
       case Element::Kind::Phase: {
         Def* d = define(&e, e.phase, nullptr);
@@ -751,8 +752,9 @@ class Elaborator {
     return r.written == ResolvedCall::kAsNamed ? r.known->name : written_[r.written];
   }
 
-  const ResolvedCall& resolveCall(const ast::Call& c) {
-    ResolvedCall& r = calls_.at(c.index);
+  /// `index`: the call's number (its element's or ensure behaviour's).
+  const ResolvedCall& resolveCall(const ast::Call& c, uint32_t index) {
+    ResolvedCall& r = calls_.at(index);
     if (r.done) return r;
     r.done = true;
     ++resolved_calls_;
@@ -963,7 +965,7 @@ class Elaborator {
         if (!kn) continue;
         const sstar::BehaviourManifest* m = kn->manifest;
         if (!b.call.args.empty()) {
-          diags_.warning(b.call.span, "arguments of a prohibited behaviour are ignored: every "
+          diags_.warning(b.call_span, "arguments of a prohibited behaviour are ignored: every "
                                       "instance of '" +
                                           m->name + "' is inhibited while '" +
                                           w.name.text() + "' runs");
@@ -977,11 +979,11 @@ class Elaborator {
         kn->prohibited = true;
         continue;
       }
-      const ResolvedCall& rc = resolveCall(b.call);
+      const ResolvedCall& rc = resolveCall(b.call, b.index);
       const sstar::BehaviourManifest* rm = rc.manifest();
       if (!rm) continue;
       if (rm->termination == sstar::Termination::Terminating) {
-        diags_.warning(b.call.span, "'" + rm->name +
+        diags_.warning(b.call_span, "'" + rm->name +
                                         "' ends by itself, but an ensure behaviour must run for "
                                         "the whole block: its end is a temporal violation");
       }
@@ -1254,7 +1256,7 @@ class Elaborator {
       switch (e.kind) {
         case Element::Kind::StartList:
         case Element::Kind::EndList:
-          n += e.items.size();
+          n += e.group.items.size();
           break;
         case Element::Kind::Binary:
           n += 2;
@@ -1318,15 +1320,16 @@ class Elaborator {
   ir::NodeId lowerAtom(const Element& e, ir::NodeId parent) {
     switch (e.kind) {
       case Element::Kind::Call:
-        if (partial_ && calls_[e.call.index].known == nullptr) return placeholder(e, parent);
-        return behaviourNode(e.call, parent, false);
+        if (partial_ && calls_[e.index].known == nullptr) return placeholder(e, parent);
+        return behaviourNode(e.index, e.span, parent, false);
       case Element::Kind::Use: {
         const Def* d = use_binding_.at(e.index);
         if (partial_ && (d == nullptr || d->bad)) return placeholder(e, parent);
         return instantiate(*d, e.span, parent);
       }
       default: {
-        const uint32_t key = e.phase ? e.phase->index : e.while_block->index;
+        // A definition used where it stands (Phase or While).
+        const uint32_t key = e.kind == Element::Kind::Phase ? e.phase->index : e.while_block->index;
         const Def* d = def_of_ast_.at(key);
         if (partial_ && (d == nullptr || d->bad)) return placeholder(e, parent);
         return instantiate(*d, e.span, parent);
@@ -1349,7 +1352,7 @@ class Elaborator {
     Step s;
     // An empty list is a syntax error, so only a partial graph has one.
     const bool empty_list = (e.kind == Element::Kind::StartList ||
-                             e.kind == Element::Kind::EndList) && e.items.empty();
+                             e.kind == Element::Kind::EndList) && e.group.items.empty();
     if (atomic(e) || empty_list) {
       const ir::NodeId n = empty_list ? placeholder(e, parent) : lowerAtom(e, parent);
       s.entries.push_back({n, 0});
@@ -1360,7 +1363,7 @@ class Elaborator {
     switch (e.kind) {
       case Element::Kind::StartList: {
         Few<ir::NodeId> nodes;
-        for (const auto& i : e.items) nodes.push_back(operandNode(*i, parent));
+        for (const auto& i : e.group.items) nodes.push_back(operandNode(*i, parent));
         s.entries.push_back({nodes.front(), 0});
         for (size_t k = 1; k < nodes.size(); ++k)
           link(ir::Relation::StartsWith, nodes.front(), nodes[k], e.span);
@@ -1381,7 +1384,7 @@ class Elaborator {
   Step lowerEndList(const Element& e, ir::NodeId parent) {
     Step s;
     Few<ir::NodeId> nodes;
-    for (const auto& i : e.items) nodes.push_back(operandNode(*i, parent));
+    for (const auto& i : e.group.items) nodes.push_back(operandNode(*i, parent));
     Few<ir::NodeId> finite, continuous;
     for (ir::NodeId n : nodes) (terminates(n) ? finite : continuous).push_back(n);
     bool stagger = finite.size() >= 2;
@@ -1425,58 +1428,59 @@ class Elaborator {
   Step lowerBinary(const Element& e, ir::NodeId parent) {
     Step s;
     // Operands in text order, so instance ids follow the text.
-    ir::NodeId a = operandNode(*e.items[0], parent);
-    ir::NodeId b = operandNode(*e.items[1], parent);
+    ir::NodeId a = operandNode(*e.group.items[0], parent);
+    ir::NodeId b = operandNode(*e.group.items[1], parent);
     bool ta = terminates(a), tb = terminates(b);
     s.exits.push_back(a);
     s.exits.push_back(b);
     switch (e.connector) {
       case ast::Connector::StartsWith:
         s.entries.push_back({a, 0});
-        link(ir::Relation::StartsWith, a, b, e.connector_span);
+        link(ir::Relation::StartsWith, a, b, e.group.connector_span);
         s.terminates = ta && tb;
         break;
       case ast::Connector::Within:
         s.entries.push_back({b, 0});
-        link(ir::Relation::Within, a, b, e.connector_span);
+        link(ir::Relation::Within, a, b, e.group.connector_span);
         s.terminates = ta;  // b is stopped when a ends
         break;
       case ast::Connector::During:
         s.entries.push_back({b, 0});
-        link(ir::Relation::During, a, b, e.connector_span);
+        link(ir::Relation::During, a, b, e.group.connector_span);
         s.terminates = ta && tb;
         break;
       case ast::Connector::StartsAfter: {
         double delay = 0;
-        if (e.delay) {
+        if (const ast::Number* d = e.group.delay) {
           std::string error;
-          delay = convertUnit(e.delay->value, e.delay->unit, "s", error).value_or(0);
+          delay = convertUnit(d->value, d->unit, "s", error).value_or(0);
         }
         s.entries.push_back({b, 0});
-        link(ir::Relation::StartsAfter, a, b, e.connector_span, delay);
+        link(ir::Relation::StartsAfter, a, b, e.group.connector_span, delay);
         s.terminates = ta && tb;
         break;
       }
       case ast::Connector::EndsWith:
         s.entries.push_back({a, 0});
-        link(ir::Relation::StartsWith, a, b, e.connector_span);
-        link(ir::Relation::EndsWith, a, b, e.connector_span);
+        link(ir::Relation::StartsWith, a, b, e.group.connector_span);
+        link(ir::Relation::EndsWith, a, b, e.group.connector_span);
         s.terminates = tb;  // a is stopped when b ends
         break;
       case ast::Connector::EndsDuring:
         s.entries.push_back({a, 0});
-        link(ir::Relation::StartsWith, a, b, e.connector_span);
-        link(ir::Relation::EndsDuring, a, b, e.connector_span);
+        link(ir::Relation::StartsWith, a, b, e.group.connector_span);
+        link(ir::Relation::EndsDuring, a, b, e.group.connector_span);
         s.terminates = tb;
         break;
     }
     return s;
   }
 
-  ir::NodeId behaviourNode(const ast::Call& c, ir::NodeId parent, bool ensure) {
-    const ResolvedCall& r = calls_[c.index];
+  /// The node of call number `index`, written at `span`.
+  ir::NodeId behaviourNode(uint32_t index, Span span, ir::NodeId parent, bool ensure) {
+    const ResolvedCall& r = calls_[index];
     const Known& k = *r.known;
-    ir::Node& node = newNode(ir::NodeKind::Behaviour, k.name, c.span, parent);
+    ir::Node& node = newNode(ir::NodeKind::Behaviour, k.name, span, parent);
     const ir::NodeId n = node.index;
     node.written = writtenName(r);
     node.arguments = ir::ArgumentList::view(r.arguments, k.params.size());
@@ -1500,7 +1504,7 @@ class Elaborator {
     if (d.while_block) {
       const ResolvedEnsure& r = *ensures_.at(d.while_block->index);
       for (const ast::EnsureBehaviour* b : r.behaviours) {
-        ir::NodeId en = behaviourNode(b->call, gnode, true);
+        ir::NodeId en = behaviourNode(b->index, b->call_span, gnode, true);
         link(ir::Relation::StartsWith, begin, en, b->span);
         link(ir::Relation::EndsWith, en, finish, b->span);
       }
@@ -1579,10 +1583,10 @@ class Elaborator {
   const ast::Mission* mission_ = nullptr;
   bool collected_ = false;  ///< all_definitions_ is filled
   // Side tables by the parser's numbering of the tree.
-  std::vector<Def*> use_binding_;  // by Element::index
+  std::vector<Def*> use_binding_;  // by a Use element's index
   std::vector<Def*> def_of_ast_;   // by PhaseDef/WhileDef::index
   std::vector<const Def*> defining_;
-  std::vector<ResolvedCall> calls_;                       // by Call::index
+  std::vector<ResolvedCall> calls_;                       // by a call's index
   std::vector<std::string_view> written_;  ///< names written unlike the manifest's (ResolvedCall)
   std::vector<std::unique_ptr<ResolvedEnsure>> ensures_;  // by WhileDef::index
   size_t resolved_calls_ = 0;

@@ -234,6 +234,7 @@ class Parser {
     m.stopped = peek().kind == TokenKind::EndOfFile && peek().stopped;
     m.arena = arena_;
     m.calls = calls_;
+    m.uses = uses_;
     m.elements = elements_;
     m.definitions = definitions_;
     return m;
@@ -537,11 +538,11 @@ class Parser {
       Element* bin = newElement();
       bin->kind = Element::Kind::Binary;
       bin->connector = *c;
-      bin->connector_span = where;
-      bin->delay = delay;
+      bin->group.connector_span = where;
+      bin->group.delay = delay;
       bin->span = lhs->span.to(rhs->span);
       ElementPtr both[] = {lhs, rhs};
-      bin->items = List<ElementPtr>(arena_->copy(both, 2), 2);
+      bin->group.items = List<ElementPtr>(arena_->copy(both, 2), 2);
       lhs = bin;
     }
     return lhs;
@@ -608,6 +609,7 @@ class Parser {
         if (peek(1).kind != TokenKind::LParen &&
             (peek(1).kind != TokenKind::Identifier || isDefinedName(peek()))) {
           e->kind = Element::Kind::Use;
+          e->index = uses_++;
           const Token& w = advance();
           e->use.words = oneWord(w.text);
           e->use.span = e->span = w.span;
@@ -616,13 +618,14 @@ class Parser {
         Name name = words();
         if (at(TokenKind::LParen)) {
           e->kind = Element::Kind::Call;
-          e->call = call(name);
-          e->span = e->call.span;
+          e->index = calls_++;
+          e->call = call(name, e->span);
           return e;
         }
         if (name.words.size() == 1) {
           // Not a name the file defines: the elaborator says what it may be.
           e->kind = Element::Kind::Use;
+          e->index = uses_++;
           e->use = name;
           e->span = e->use.span;
           return e;
@@ -633,11 +636,10 @@ class Parser {
                           "a behaviour call needs an argument list, even an empty one: '" +
                               name.text() + "()'; a phase or while use is one word");
         e->kind = Element::Kind::Call;
+        e->index = calls_++;
         e->call.name = name;
-        e->call.index = calls_++;
-        e->call.span = e->call.name.span;
-        e->call.close = Span::at(e->call.span.end);
-        e->span = e->call.span;
+        e->call.close = Span::at(name.span.end);
+        e->span = name.span;
         return e;
       }
       case TokenKind::LBracket:
@@ -664,16 +666,16 @@ class Parser {
     }
   }
 
-  Call call(const Name& name) {
+  /// The call of `name`, at the '('; `span` is set to name to ')'.
+  Call call(const Name& name, Span& span) {
     Call c;
     c.name = name;
-    c.index = calls_++;
     const size_t base = arg_stack_.size();
     Span open = advance().span;  // '('
-    c.span = c.name.span.to(open);
+    span = name.span.to(open);
     if (at(TokenKind::RParen)) {
       c.close = advance().span;
-      c.span = c.span.to(c.close);
+      span = span.to(c.close);
       return c;
     }
     for (;;) {
@@ -695,7 +697,7 @@ class Parser {
                                           found());
         Diagnostics::note(d, open, "the arguments of '" + c.name.text() + "' start here");
         c.args = takeArgs(base);
-        recoverToParen(c);
+        recoverToParen(c, span);
         return c;
       }
       arg_stack_.push_back(a);
@@ -703,7 +705,7 @@ class Parser {
       if (at(TokenKind::RParen)) {
         c.args = takeArgs(base);
         c.close = advance().span;
-        c.span = c.span.to(c.close);
+        span = span.to(c.close);
         return c;
       }
       c.args = takeArgs(base);
@@ -711,12 +713,12 @@ class Parser {
                                                     std::to_string(c.args.size()) + " of '" +
                                                     c.name.text() + "', found " + found());
       Diagnostics::note(d, open, "to match this '('");
-      recoverToParen(c);
+      recoverToParen(c, span);
       return c;
     }
   }
 
-  void recoverToParen(Call& c) {
+  void recoverToParen(Call& c, Span& span) {
     while (!at(TokenKind::EndOfFile) && !at(TokenKind::RParen) && !at(TokenKind::Semicolon) &&
            !at(TokenKind::RBrace) && !at(TokenKind::KwEnd)) {
       advance();
@@ -726,7 +728,7 @@ class Parser {
     } else {
       c.close = afterPrevious();
     }
-    c.span = c.span.to(c.close);
+    span = span.to(c.close);
   }
 
   /// NAME or NAME '.' FIELD, as an argument or a predicate operand.
@@ -758,7 +760,7 @@ class Parser {
     e->kind = kind;
     const size_t base = element_stack_.size();
     const Token& open_tok = advance();
-    e->open = open_tok.span;
+    e->group.open = open_tok.span;
     e->span = open_tok.span;
     const char* shape = kind == Element::Kind::StartList ? "start-aligned list '[ ... )'"
                                                          : "end-aligned list '( ... ]'";
@@ -767,7 +769,7 @@ class Parser {
     TokenKind wrong = close == TokenKind::RParen ? TokenKind::RBracket : TokenKind::RParen;
     for (;;) {
       if (aborted_) {
-        e->items = takeElements(base);
+        e->group.items = takeElements(base);
         return e;
       }
       if (at(close) || at(wrong)) {
@@ -778,7 +780,7 @@ class Parser {
       if (!startsElement(peek().kind)) {
         Diagnostic& d = error(peek().span, std::string("expected a member of the ") +
                                                       shape + ", found " + found());
-        Diagnostics::note(d, e->open, "the list starts here");
+        Diagnostics::note(d, e->group.open, "the list starts here");
         break;
       }
       ElementPtr item = chain();
@@ -788,19 +790,19 @@ class Parser {
       if (at(close) || at(wrong)) break;
       Diagnostic& d = error(afterPrevious(), std::string("expected ',' or ") + closer +
                                                         " in the " + shape + ", found " + found());
-      Diagnostics::note(d, e->open, std::string("to match this '") +
+      Diagnostics::note(d, e->group.open, std::string("to match this '") +
                                         (kind == Element::Kind::StartList ? "[" : "(") + "'");
       break;
     }
-    e->items = takeElements(base);
+    e->group.items = takeElements(base);
     if (aborted_) return e;
     if (at(close)) {
-      e->close = advance().span;
+      e->group.close = advance().span;
     } else if (at(wrong)) {
       Diagnostic& d = error(peek().span, std::string(article) + shape + " ends with " + closer +
                                              ", found " + found());
-      Diagnostics::note(d, e->open, "the list starts here");
-      e->close = advance().span;
+      Diagnostics::note(d, e->group.open, "the list starts here");
+      e->group.close = advance().span;
     } else {
       // Skip to the closer if it is on this statement; else leave it.
       size_t k = pos_;
@@ -809,12 +811,12 @@ class Parser {
         ++k;
       if (tok(k).kind == close) {
         pos_ = k;
-        e->close = advance().span;
+        e->group.close = advance().span;
       } else {
-        e->close = afterPrevious();
+        e->group.close = afterPrevious();
       }
     }
-    e->span = e->span.to(e->close);
+    e->span = e->span.to(e->group.close);
     return e;
   }
 
@@ -1047,9 +1049,10 @@ class Parser {
                         "an ensure behaviour is a call, e.g. '" + name.text() + "()'");
       return nullptr;
     }
-    p->behaviour->call = call(name);
+    p->behaviour->index = calls_++;
+    p->behaviour->call = call(name, p->behaviour->call_span);
     p->behaviour->prohibited = prohibited;
-    p->behaviour->span = prohibited ? bang.to(p->behaviour->call.span) : p->behaviour->call.span;
+    p->behaviour->span = prohibited ? bang.to(p->behaviour->call_span) : p->behaviour->call_span;
     p->span = p->behaviour->span;
     return p;
   }
@@ -1151,14 +1154,14 @@ class Parser {
   // read (a list's members go on a stack until it is complete, then into
   // the arena, so nested lists need no vector each).
   std::shared_ptr<Arena> arena_;
-  uint32_t calls_ = 0, elements_ = 0, definitions_ = 0;
+  uint32_t calls_ = 0, uses_ = 0, elements_ = 0, definitions_ = 0;
   std::vector<ElementPtr> element_stack_;
   std::vector<Arg> arg_stack_;
   std::vector<std::string_view> word_stack_;
 
   Element* newElement() {
     Element* e = arena_->make<Element>();
-    e->index = elements_++;
+    ++elements_;
     return e;
   }
   List<ElementPtr> takeElements(size_t base) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 namespace sstar::mission {
 
@@ -11,8 +12,12 @@ SourceFile::SourceFile(std::string name, std::string text)
   // Offsets are 32-bit; the lexer rejects inputs far below that size, so
   // index only what a Span can address.
   const size_t n = std::min<size_t>(text_.size(), UINT32_MAX - 1);
-  for (size_t i = 0; i < n; ++i) {
-    if (text_[i] == '\n') line_starts_.push_back(static_cast<uint32_t>(i + 1));
+  const char* const begin = text_.data();
+  const char* const end = begin + n;
+  // memchr, not a loop over every byte: a big mission's lines are long.
+  for (const char* p = begin; (p = static_cast<const char*>(std::memchr(p, '\n', end - p)));) {
+    ++p;
+    line_starts_.push_back(static_cast<uint32_t>(p - begin));
   }
 }
 
