@@ -115,7 +115,8 @@ class Lexer {
   void number(Token& t);
   /// A punctuation token, or false after a stray byte (reported and skipped).
   bool punctuation(Token& t);
-  void finish(uint32_t at);
+  /// Ends lexing: the EndOfFile token at `at` (`stopped` at a limit), into t.
+  void finish(Token& t, uint32_t at, bool stopped);
 
   std::string_view text_;
   Diagnostics* diags_;

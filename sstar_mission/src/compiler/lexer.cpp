@@ -266,10 +266,13 @@ inline void Lexer::make(Token& t, TokenKind kind, uint32_t begin) const {
   t.unit_span = {};
 }
 
-void Lexer::finish(uint32_t at) {
+void Lexer::finish(Token& t, uint32_t at, bool stopped) {
+  ++count_;
   pos_ = at;
   make(eof_, TokenKind::EndOfFile, at);
+  eof_.stopped = stopped;
   done_ = true;
+  t = eof_;
 }
 
 void Lexer::next(Token& t) {
@@ -283,10 +286,7 @@ void Lexer::next(Token& t) {
       diags_->error(Span::at(0), "mission is " + std::to_string(text_.size()) + " bytes; at most " +
                                      std::to_string(limits_.max_input_bytes) + " are accepted");
     }
-    ++count_;
-    finish(0);
-    eof_.stopped = true;
-    t = eof_;
+    finish(t, 0, true);
     return;
   }
   const uint32_t size = static_cast<uint32_t>(text_.size());
@@ -300,10 +300,7 @@ void Lexer::next(Token& t) {
         diags_->error(Span::at(pos_),
                       "more than " + std::to_string(limits_.max_tokens) + " tokens; stopping here");
       }
-      ++count_;
-      finish(static_cast<uint32_t>(text_.size()));
-      eof_.stopped = true;
-      t = eof_;
+      finish(t, size, true);
       return;
     }
     const char c = text_[pos_];
@@ -322,9 +319,7 @@ void Lexer::next(Token& t) {
     last_ = t.kind;
     return;
   }
-  ++count_;
-  finish(static_cast<uint32_t>(text_.size()));
-  t = eof_;
+  finish(t, size, false);
 }
 
 // Whitespace and comments: `// ...` to the end of the line, `/* ... */`.
