@@ -931,8 +931,10 @@ void Network::removeGroup(GroupId id) {
     for (BehaviourInstance* inst : members) {
       rt.by_id_.erase(inst->id());
       for (const Binding& b : inst->inputs_) {
-        if (!b.rep || typeid(*b.rep) != typeid(detail::OwnNumber)) continue;
-        const std::string& name = b.rep->name();
+        if (!b.rep) continue;
+        const Representation& bound = *b.rep;  // typeid of a plain reference, not of a call
+        if (typeid(bound) != typeid(detail::OwnNumber)) continue;
+        const std::string& name = bound.name();
         // Its own ("<id>.<param>"), not another instance's bound to a slot.
         if (name.size() <= inst->id().size() ||
             name.compare(0, inst->id().size(), inst->id()) != 0 || name[inst->id().size()] != '.')
