@@ -142,6 +142,7 @@ struct PhaseDef;
 struct WhileDef;
 struct Element;
 using ElementPtr = Element*;
+
 /// An element of a sequence: a behaviour call, a use of a phase or while, a
 /// list, a binary connector, or an inline phase or while definition (which
 /// is used where it stands).
@@ -188,6 +189,9 @@ struct Element {
   Element() : call() {}
 };
 static_assert(sizeof(Element) == 64, "an element is a call's size and two words more");
+static_assert(std::is_trivially_destructible_v<Element> && std::is_trivially_copyable_v<Element>,
+              "kept in the arena");
+
 /// Elements separated by ';' (or juxtaposed after a phase/while use or a
 /// definition, as the thesis's printed missions do).
 struct Sequence {
