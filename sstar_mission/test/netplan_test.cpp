@@ -374,7 +374,6 @@ TEST(NetPlan, SupportingAndDefaultBehaviours) {
   EXPECT_NEAR(r.net->instance("Idle")->status().start_time.count() / 1e9 - 0.5, 1, kTol);
 }
 
-// 5.2.2: removing the Start/End pseudo-behaviours keeps what an observer sees.
 // What a rule may wait is bounded (sstar::kMaxDelaySeconds, 1e6 s): a
 // mission's delays are at most a day, an end-aligned list whose estimates
 // differ by more is an error, and where removing a pseudo-behaviour would
@@ -431,6 +430,7 @@ TEST(NetPlan, DelaysStayWithinWhatARuleMayWait) {
   EXPECT_EQ(planNetwork(fits.graph, catalog, o).find("P/start"), nullptr);
 }
 
+// 5.2.2: removing the Start/End pseudo-behaviours keeps what an observer sees.
 TEST(NetPlan, OptimiseKeepsTheObservableOrdering) {
   const char* missions[] = {
       "start T(1); T(2s); T(500ms) end",

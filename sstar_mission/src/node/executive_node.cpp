@@ -1062,7 +1062,7 @@ class ExecutiveNode {
     if (r.state == MissionState::Rejected) {
       sstar_msgs::ExecuteMissionResult res;
       res.outcome = sstar_msgs::MissionStatus::REJECTED;
-      res.status = toMsg(r, toRos(clock_->now()), trace_seq_);
+      res.status = statusMsg(r);
       action_.setAborted(res, "the mission does not compile");
     }
   }
@@ -1073,13 +1073,13 @@ class ExecutiveNode {
   }
 
   void onMission(const MissionReport& r) {
-    mission_status_pub_.publish(toMsg(r, toRos(clock_->now()), trace_seq_));
+    mission_status_pub_.publish(statusMsg(r));
     last_status_ = r;
     if (r.mission_id == action_mission_ && action_.isActive() && sstar::mission::finished(r.state) &&
         r.state != MissionState::Rejected) {
       sstar_msgs::ExecuteMissionResult res;
       res.outcome = static_cast<uint8_t>(r.state);
-      res.status = toMsg(r, toRos(clock_->now()), trace_seq_);
+      res.status = statusMsg(r);
       res.duration = sstar::toSeconds(r.ended - r.started);
       for (const auto& e : exec_->missionExceptions()) res.exceptions.push_back(toMsg(e));
       if (r.state == MissionState::Succeeded) {
@@ -1111,16 +1111,21 @@ class ExecutiveNode {
                          r.running != last_status_.running || r.exceptions != last_status_.exceptions;
     if (!changed) return;
     last_status_ = r;
-    mission_status_pub_.publish(toMsg(r, toRos(clock_->now()), trace_seq_));
+    mission_status_pub_.publish(statusMsg(r));
     if (action_.isActive() && r.mission_id == action_mission_) {
       sstar_msgs::ExecuteMissionFeedback fb;
       fb.progress = static_cast<float>(r.progress());
       fb.running = r.running;
       fb.exceptions = static_cast<uint32_t>(r.exceptions);
-      fb.status = toMsg(r, toRos(clock_->now()), trace_seq_);
+      fb.status = statusMsg(r);
       action_.publishFeedback(fb);
     }
     markers_dirty_ = true;
+  }
+
+  /// The status message of `r` now, with the trace's last seq so far.
+  sstar_msgs::MissionStatus statusMsg(const MissionReport& r) const {
+    return toMsg(r, toRos(clock_->now()), trace_seq_);
   }
 
   // --- trace, exceptions, mirrors --------------------------------------------------
