@@ -38,9 +38,11 @@ uint8_t quickState(const BehaviourStatus& s) {
 }  // namespace
 
 template <class F, class G>
-uint64_t BehaviourInstance::StatusRep::change(std::string_view writer, Time t, F&& f,
-                                              G&& under_lock, StatusTransition& tr) {
+uint64_t BehaviourInstance::StatusRep::change(std::string_view writer, Time& t,
+                                              bool not_before_last, F&& f, G&& under_lock,
+                                              StatusTransition& tr) {
   std::unique_lock<std::shared_mutex> lock(rw_);
+  if (not_before_last) t = std::max(t, stampLocked());
   BehaviourState before = value_.state();
   if (!f(value_, tr)) return 0;
   tr.from = before;
@@ -108,10 +110,10 @@ BehaviourInstance::~BehaviourInstance() {
 }
 
 template <class F>
-bool BehaviourInstance::transition(Time t, F&& f) {
+bool BehaviourInstance::transition(Time& t, F&& f, bool not_before_last) {
   StatusTransition tr;
   uint64_t v = status_.change(
-      id_, t, f,
+      id_, t, not_before_last, f,
       [&](const StatusTransition& done) {
         quick_.store(quickState(done.status), std::memory_order_release);
         rt_.traceTransition(*this, done, t);
@@ -181,19 +183,22 @@ void BehaviourInstance::end(Time t, BehaviourState result, bool stopped,
   // the releases: a successor the ending instance inhibited starts free.
   detail::DispatchScope deliver_together;
   uint32_t ended_epoch = 0;
-  bool ended = transition(t, [&](BehaviourStatus& s, StatusTransition& tr) {
-    if (s.lifecycle != BehaviourState::Active && s.lifecycle != BehaviourState::Running)
-      return false;
-    if (epoch && *epoch != epoch_) return false;  // a stale cycle of an earlier activation
-    if (s.start_time == kNever) s.start_time = t;
-    s.lifecycle = result;
-    s.end_time = t;
-    s.stopped = stopped;
-    tr.ended = true;
-    ended_epoch = epoch_++;
-    inhibitions_due_ = false;
-    return true;
-  });
+  bool ended = transition(
+      t,
+      [&](BehaviourStatus& s, StatusTransition& tr) {
+        if (s.lifecycle != BehaviourState::Active && s.lifecycle != BehaviourState::Running)
+          return false;
+        if (epoch && *epoch != epoch_) return false;  // a stale cycle of an earlier activation
+        if (s.start_time == kNever) s.start_time = t;
+        s.lifecycle = result;
+        s.end_time = t;
+        s.stopped = stopped;
+        tr.ended = true;
+        ended_epoch = epoch_++;
+        inhibitions_due_ = false;
+        return true;
+      },
+      /*not_before_last=*/epoch.has_value());
   if (!ended) return;
   releaseInhibitions(t, ended_epoch);
   if (!manifest_.instant) {
@@ -470,8 +475,11 @@ void BehaviourInstance::runOnce() {
   if (!ok) result = CycleResult::Failed;
   if (result != CycleResult::Continue) {
     // Only this activation's end: if it was stopped (and perhaps activated
-    // again) while the cycle ran, the result is stale.
-    end(rt_.clock().now(),
+    // again) while the cycle ran, the result is stale. It ends at the
+    // cycle's time, the time of what the cycle wrote: a behaviour woken by
+    // those writes must not end before the one that made them (unless its
+    // status changed later meanwhile, see end()).
+    end(now,
         result == CycleResult::Succeeded ? BehaviourState::Succeeded : BehaviourState::Failed,
         false, epoch);
   }

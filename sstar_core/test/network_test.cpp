@@ -287,6 +287,94 @@ TEST_F(NetworkTest, StaleCycleResultIsIgnored) {
   EXPECT_EQ(r.status().activations, 2u);
 }
 
+/// Writes 1 to "Input" in its first cycle, then waits for the test before it
+/// succeeds (the test moves the clock meanwhile).
+class GatedWriter : public PureBehaviour {
+ public:
+  static std::atomic<bool> entered;
+  static std::atomic<bool> go;
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "GatedWriter";
+    m.outputs = {SlotSpec{"out", "number", "Input", false, ""}};
+    return m;
+  }
+  CycleResult cycle(CycleContext& ctx) override {
+    ctx.set<double>(0, 1.0);
+    entered = true;
+    while (!go) std::this_thread::yield();
+    return CycleResult::Succeeded;
+  }
+};
+std::atomic<bool> GatedWriter::entered{false};
+std::atomic<bool> GatedWriter::go{false};
+
+/// Started by a change of "Input"; succeeds in its first cycle.
+class Follower : public PureBehaviour {
+ public:
+  static BehaviourManifest manifest() {
+    BehaviourManifest m;
+    m.name = "Follower";
+    m.inputs = {SlotSpec{"input", "number", "Input", true, ""}};
+    m.start_mode = StartMode::OnTrigger;
+    return m;
+  }
+  CycleResult cycle(CycleContext&) override { return CycleResult::Succeeded; }
+};
+
+// A cycle that ends its instance ends it at the cycle's time, the stamp of
+// what it wrote, not at the clock's time once the worker got to the end
+// (under /clock the clock moves on by itself): a behaviour started and ended
+// by those writes never ends before the one that made them.
+TEST_F(NetworkTest, EndAfterACycleIsAtTheCyclesTime) {
+  GatedWriter::entered = false;
+  GatedWriter::go = false;
+  f.registry->add<GatedWriter>();
+  f.registry->add<Follower>();
+  f.clock->set(seconds(1));
+  auto& follower = f.add("Follower", "Follower");
+  f.net->activate(follower);  // armed
+  auto& writer = f.add("GatedWriter", "Writer");
+  f.net->activate(writer);
+  while (!GatedWriter::entered) std::this_thread::yield();
+  while (!follower.status().ended()) std::this_thread::yield();
+  f.clock->set(seconds(1.5));
+  GatedWriter::go = true;
+  f.net->waitIdle();
+  ASSERT_EQ(writer.state(), BehaviourState::Succeeded);
+  EXPECT_DOUBLE_EQ(endOf(writer), 1.0);
+  EXPECT_DOUBLE_EQ(toSeconds(f.net->representation("Input")->meta().stamp), 1.0);
+  EXPECT_DOUBLE_EQ(endOf(follower), 1.0);
+  EXPECT_GE(endOf(follower), endOf(writer));
+}
+
+// ... unless its status changed later while the cycle ran: then it ends at
+// that change's time, so each instance's trace stays in time order.
+TEST_F(NetworkTest, EndAfterACycleIsNotBeforeTheLastChange) {
+  GatedWriter::entered = false;
+  GatedWriter::go = false;
+  f.registry->add<GatedWriter>();
+  f.clock->set(seconds(1));
+  auto& writer = f.add("GatedWriter", "Writer");
+  f.net->activate(writer);
+  while (!GatedWriter::entered) std::this_thread::yield();
+  f.clock->set(seconds(1.5));
+  f.net->inhibit(writer);
+  GatedWriter::go = true;
+  f.net->waitIdle();
+  ASSERT_EQ(writer.status().lifecycle, BehaviourState::Succeeded);
+  EXPECT_DOUBLE_EQ(endOf(writer), 1.5);
+  double last = 0;
+  int events = 0;
+  for (const TraceRecord& r : f.trace.drain()) {
+    if (r.instance != "Writer") continue;
+    EXPECT_GE(toSeconds(r.time), last) << r.toString();
+    last = toSeconds(r.time);
+    ++events;
+  }
+  EXPECT_EQ(events, 4);  // armed, running, inhibited, succeeded
+}
+
 TEST_F(NetworkTest, RunUntilNeedsAManualClock) {
   auto registry = makeRegistry();
   NetworkOptions o;

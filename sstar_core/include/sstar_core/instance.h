@@ -126,7 +126,9 @@ class BehaviourInstance final : private detail::Task {
   // Transitions; any thread, inside a dispatch (see network.cpp).
   void activate(Time t);
   void start(Time t, bool from_task = false, std::optional<uint32_t> expected_epoch = std::nullopt);
-  /// With `epoch`, ends only the activation whose start had that epoch.
+  /// With `epoch` (the end after a cycle), ends only the activation whose
+  /// start had that epoch, at `t` (the cycle's time) or, if the status
+  /// changed later meanwhile, at that change's time.
   void end(Time t, BehaviourState result, bool stopped,
            std::optional<uint32_t> epoch = std::nullopt);
   void changeInhibition(int delta, Time t);
@@ -138,8 +140,11 @@ class BehaviourInstance final : private detail::Task {
 
   void run() override;  // detail::Task: one serialised task on a worker
   void runOnce();
+  /// With `not_before_last`, `t` is first raised to the time of the
+  /// status's last change (under its lock), so an instance's transitions
+  /// keep their order in time.
   template <class F>
-  bool transition(Time t, F&& change);
+  bool transition(Time& t, F&& change, bool not_before_last = false);
 
   detail::Runtime& rt_;
   detail::Group* const group_;  // its group's state (lives as long as the instance)
@@ -162,9 +167,11 @@ class BehaviourInstance final : private detail::Task {
     using TypedRepresentation<BehaviourStatus>::TypedRepresentation;
     /// Applies f(status, transition) under the exclusive lock; when it returns
     /// true, commits the write and calls under_lock(transition) before
-    /// unlocking. Returns the new version, 0 when nothing changed.
+    /// unlocking. Returns the new version, 0 when nothing changed. With
+    /// `not_before_last`, first raises `t` to the last write's stamp.
     template <class F, class G>
-    uint64_t change(std::string_view writer, Time t, F&& f, G&& under_lock, StatusTransition& tr);
+    uint64_t change(std::string_view writer, Time& t, bool not_before_last, F&& f, G&& under_lock,
+                    StatusTransition& tr);
     /// Runs f(status) under the exclusive lock without recording a write.
     template <class F>
     void locked(F&& f);

@@ -161,6 +161,8 @@ class Representation {
 
   /// Records a write; call with rw_ held exclusively. Returns the new version.
   uint64_t commitLocked(std::string_view writer, Time stamp);
+  /// The last write's stamp; call with rw_ held.
+  Time stampLocked() const { return stamp_; }
   /// Tells the watchers; call after releasing rw_.
   void publish(uint64_t version, Time stamp, const StatusTransition* transition = nullptr) const;
 
