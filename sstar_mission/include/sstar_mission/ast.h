@@ -271,9 +271,9 @@ struct Mission {
   /// reported: the tree ends where the text was cut, so it is not checked
   /// (elaborate() reports nothing more and makes no graph).
   bool stopped = false;
-  /// How many calls, uses, elements and definitions the parser read: the
-  /// `index` of each call, use and definition is below its count.
-  uint32_t calls = 0, uses = 0, elements = 0, definitions = 0;
+  /// How many calls, uses and definitions the parser read: the `index` of
+  /// each is below its count.
+  uint32_t calls = 0, uses = 0, definitions = 0;
   /// Where the nodes are.
   std::shared_ptr<Arena> arena;
 };

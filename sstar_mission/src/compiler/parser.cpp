@@ -235,7 +235,6 @@ class Parser {
     m.arena = arena_;
     m.calls = calls_;
     m.uses = uses_;
-    m.elements = elements_;
     m.definitions = definitions_;
     return m;
   }
@@ -1154,16 +1153,12 @@ class Parser {
   // read (a list's members go on a stack until it is complete, then into
   // the arena, so nested lists need no vector each).
   std::shared_ptr<Arena> arena_;
-  uint32_t calls_ = 0, uses_ = 0, elements_ = 0, definitions_ = 0;
+  uint32_t calls_ = 0, uses_ = 0, definitions_ = 0;
   std::vector<ElementPtr> element_stack_;
   std::vector<Arg> arg_stack_;
   std::vector<std::string_view> word_stack_;
 
-  Element* newElement() {
-    Element* e = arena_->make<Element>();
-    ++elements_;
-    return e;
-  }
+  Element* newElement() { return arena_->make<Element>(); }
   List<ElementPtr> takeElements(size_t base) {
     const size_t n = element_stack_.size() - base;
     List<ElementPtr> list(arena_->copy(element_stack_.data() + base, n), n);
