@@ -43,15 +43,22 @@ class ExecutiveTasksTest(unittest.TestCase):
         tasks = [c for c in commands if c.mode in (LocomotorCommand.MOVE_DISTANCE, LocomotorCommand.TURN_ANGLE)]
         self.assertTrue(all(c.blocking for c in tasks))
         # While a task ran, no velocity set-point was sent (the task owns the
-        # wheels): none stamped between a task and the status saying it is done.
+        # wheels): none after the task and stamped before the status saying it
+        # is done. "After" is the order received: set-points and tasks share
+        # one publisher, so the test gets them in the order sent; a set-point
+        # sent just before a task can carry the task's stamp.
         for task in tasks:
             done = [st.header.stamp for st in status if st.command_id == task.id and
                     st.state == LocomotorStatus.SUCCEEDED]
             self.assertTrue(done, task)
-            during = [c for c in commands if c.mode == LocomotorCommand.VELOCITY and
-                      task.header.stamp <= c.header.stamp < done[0]]
-            self.assertEqual(during, [])
-
+            sent = next(i for i, c in enumerate(commands) if c is task)
+            during = [c for c in commands[sent + 1:] if c.mode == LocomotorCommand.VELOCITY and
+                      c.header.stamp < done[0]]
+            self.assertEqual(during, [], "set-points sent while task %d ran (stamped %.3f to %.3f s)" %
+                             (task.id, task.header.stamp.to_sec(), done[0].to_sec()))
+        # And the controller never refused one: a blocking task refuses set-points.
+        self.assertEqual([(st.header.stamp.to_sec(), st.message) for st in status
+                          if st.state == LocomotorStatus.REFUSED], [])
 
 if __name__ == "__main__":
     rostest.rosrun("sstar_launch", "executive_tasks", ExecutiveTasksTest)

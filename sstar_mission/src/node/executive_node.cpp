@@ -910,7 +910,6 @@ class ExecutiveNode {
     const robot::LocomotorTask t = exec_->robot().task->get();
     if (t.mode == robot::LocomotorTask::kNone) return;
     sstar_msgs::LocomotorCommand c;
-    c.header.stamp = toRos(clock_->now());
     c.header.frame_id = base_frame_;
     c.id = t.id;
     c.blocking = true;
@@ -926,6 +925,9 @@ class ExecutiveNode {
       c.mode = sstar_msgs::LocomotorCommand::STOP;
     }
     std::lock_guard<std::mutex> lock(send_lock_);
+    // Stamped under the lock, as set-points are: on a shared topic the stamps
+    // then never go back in the order the commands are sent.
+    c.header.stamp = toRos(clock_->now());
     if (stopped_for_safety_.load()) c.mode = sstar_msgs::LocomotorCommand::STOP;
     task_running_ = c.mode != sstar_msgs::LocomotorCommand::STOP;
     running_task_id_ = c.id;
