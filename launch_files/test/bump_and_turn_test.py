@@ -96,9 +96,11 @@ class BumpAndTurnTest(unittest.TestCase):
             # Collide starts on a bumper change with something pressed: a
             # press, or another bumper pressed while one still is. The
             # executive may see it a little later in simulated time (up to
-            # 0.3 s allowed), after a short tap is already over.
+            # 0.3 s allowed), after a short tap is already over; or a few
+            # steps earlier (0.05 s allowed), when the bumper message reaches
+            # it before the /clock tick of the same step (another connection).
             before = [names for stamp, names in bumpers if stamp <= t - 0.3]
-            around = [names for stamp, names in bumpers if t - 0.3 < stamp <= t + 0.01]
+            around = [names for stamp, names in bumpers if t - 0.3 < stamp <= t + 0.05]
             return any(before[-1:] + around)
 
         for s, e in runs:

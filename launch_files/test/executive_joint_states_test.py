@@ -25,7 +25,13 @@ class ExecutiveJointStatesTest(unittest.TestCase):
         pub.publish(String("start raise mast (); turn camera (30) end"))
         self.assertTrue(wait_for(lambda: any(s.state == MissionStatus.SUCCEEDED for s in statuses)),
                         [(s.state, s.message) for s in statuses])
-        self.assertTrue(wait_for(lambda: mast and mast[-1].writer == "executive"))
+        done = next(s for s in statuses if s.state == MissionStatus.SUCCEEDED)
+        # The mirrors come on their own connection, at their own rate: wait
+        # for one of a MastState written since the mission ended (joint_states
+        # writes it at 50 Hz), not one from while the camera still turned.
+        self.assertTrue(wait_for(lambda: mast and mast[-1].stamp >= done.header.stamp, timeout=30),
+                        (done.header.stamp.to_sec(), mast[-1:]))
+        self.assertEqual(mast[-1].writer, "executive")
         fields = {f.name: f.number for f in mast[-1].fields if f.name != "busy"}
         self.assertAlmostEqual(fields["height"], 0.35, delta=0.011)
         self.assertAlmostEqual(fields["yaw"], math.radians(30), delta=0.011)

@@ -26,7 +26,9 @@ class ExecutiveTasksTest(unittest.TestCase):
         rospy.Subscriber("/rover/locomotor/command", LocomotorCommand, commands.append)
         rospy.Subscriber("/rover/ground_truth", Odometry, odom.append)
         pub = rospy.Publisher("/rover/mission", String, queue_size=1, latch=True)
-        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0 and odom))
+        # Commands flowing (the 10 Hz set-points) means their subscriber is
+        # connected, so the test sees the tasks too.
+        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0 and odom and commands))
         start = odom[-1].pose.pose
         pub.publish(String("start drive distance (0.5); turn angle (90) end"))
         self.assertTrue(wait_for(lambda: any(s.state == MissionStatus.SUCCEEDED for s in statuses)),
@@ -46,14 +48,18 @@ class ExecutiveTasksTest(unittest.TestCase):
         # wheels): none after the task and stamped before the status saying it
         # is done. "After" is the order received: set-points and tasks share
         # one publisher, so the test gets them in the order sent; a set-point
-        # sent just before a task can carry the task's stamp.
+        # sent just before a task can carry the task's stamp. The status is
+        # the simulator's, stamped with its time; the executive may get it
+        # before the /clock tick of the same step, so a set-point it sends
+        # once it knows may be stamped a step or so earlier (0.05 s allowed).
+        slack = rospy.Duration(0.05)
         for task in tasks:
             done = [st.header.stamp for st in status if st.command_id == task.id and
                     st.state == LocomotorStatus.SUCCEEDED]
             self.assertTrue(done, task)
             sent = next(i for i, c in enumerate(commands) if c is task)
             during = [c for c in commands[sent + 1:] if c.mode == LocomotorCommand.VELOCITY and
-                      c.header.stamp < done[0]]
+                      c.header.stamp < done[0] - slack]
             self.assertEqual(during, [], "set-points sent while task %d ran (stamped %.3f to %.3f s)" %
                              (task.id, task.header.stamp.to_sec(), done[0].to_sec()))
         # And the controller never refused one: a blocking task refuses set-points.

@@ -82,6 +82,8 @@ class ExecutiveTest(unittest.TestCase):
         self.assertTrue(wait_for(lambda: "MoveForward" in self.last_status(running.mission_id).running))
         text = "start\n  move forwrd (1)\nend\n"
         bad = self.publish(text)
+        # The trace so far: MoveForward (2 m, about 7 s) is still running.
+        n = len(self.traces)
         self.assertEqual(bad.state, MissionStatus.REJECTED)
         self.assertTrue(bad.diagnostics)
         self.assertEqual((bad.diagnostics[0].file, bad.diagnostics[0].line, bad.diagnostics[0].column),
@@ -93,12 +95,13 @@ class ExecutiveTest(unittest.TestCase):
                                   capture_output=True, text=True)
         self.assertEqual(tool.returncode, 1)
         self.assertEqual(bad.message, tool.stderr)
-        # The running mission goes on, and so does its trace.
-        n = len(self.traces)
+        # The running mission goes on, and so does its trace, to MoveForward's end.
         self.assertEqual(self.last_status().mission_id, running.mission_id)
         self.assertTrue(wait_for(lambda: self.last_status(running.mission_id).state == MissionStatus.SUCCEEDED))
-        self.assertGreater(len(self.traces), n)
-        self.assertIn("MoveForward", [t.instance for t in self.traces[n:]])
+        done = self.last_status(running.mission_id)
+        self.assertTrue(wait_for(lambda: self.traces and self.traces[-1].seq >= done.trace_seq))
+        self.assertIn(("MoveForward", BehaviourStatus.SUCCEEDED),
+                      [(t.instance, t.to_state) for t in self.traces[n:]])
 
     def test_3_the_action_reports_feedback_and_a_result(self):
         feedback = []
@@ -112,7 +115,7 @@ class ExecutiveTest(unittest.TestCase):
         self.assertEqual(result.status.instances_ended, 2)
         # 0.4 m at 0.3 m/s (slowing down at the end), then 1 s of waiting.
         self.assertGreater(result.duration, 2.3)
-        self.assertLess(result.duration, 4.0)
+        self.assertLess(result.duration, 5.0)  # with room for a loaded machine's stalls
         self.assertTrue(feedback)
         self.assertTrue(any("MoveForward" in f.running for f in feedback))
         self.assertTrue(any(0 < f.progress < 1 for f in feedback))

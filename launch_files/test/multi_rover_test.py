@@ -10,6 +10,7 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+from wait_util import wait_for
 
 ROVERS = {"alpha": (-4.0, -4.0), "beta": (4.0, 4.0), "gamma": (4.0, -4.0)}
 
@@ -47,14 +48,16 @@ class MultiRoverTest(unittest.TestCase):
 
     def test_3_commands_go_to_one_rover(self):
         pub = rospy.Publisher("/gamma/cmd_vel", Twist, queue_size=10)
+        self.assertTrue(wait_for(lambda: pub.get_num_connections() > 0, timeout=30))
         t = Twist()
         t.linear.x = 0.3
-        for _ in range(30):
-            pub.publish(t)
-            time.sleep(0.05)
-        time.sleep(0.5)
-        g = self.truth["gamma"].pose.pose.position
-        self.assertGreater(math.hypot(g.x - 4.0, g.y + 4.0), 0.1)  # gamma moved
+
+        def gamma_moved():
+            pub.publish(t)  # re-sent (the drive brakes when commands stop)
+            g = self.truth["gamma"].pose.pose.position
+            return math.hypot(g.x - 4.0, g.y + 4.0) > 0.1
+
+        self.assertTrue(wait_for(gamma_moved, timeout=30), self.truth["gamma"].pose.pose.position)
         a = self.truth["alpha"].pose.pose.position
         self.assertAlmostEqual(a.x, -4.0, delta=1e-6)  # alpha did not
 

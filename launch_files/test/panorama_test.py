@@ -66,7 +66,10 @@ class PanoramaTest(unittest.TestCase):
         final = mission_end(statuses, timeout=400, trace=trace, exceptions=exceptions)
         self.assertIsNotNone(final, "the mission did not end")
         self.assertEqual(final.state, MissionStatus.SUCCEEDED, (final.state, final.diagnostics))
-        rospy.sleep(0.5)  # the last mirrors
+        # The last mirrors (each representation on its own connection).
+        self.assertTrue(wait_for(lambda: reps.get("Panorama", {}).get("snapshots") == 4 and
+                                 reps.get("Localization", {}).get("valid") and
+                                 all(reps.get(n, {}).get("found") for n in ("A", "B")), timeout=30), reps)
         self.assertEqual([(e.kind, e.source, e.what) for e in exceptions], [])
 
         def ends(suffix):
