@@ -399,4 +399,44 @@ TEST(SensorWatchdog, ASensorGoesStaleWhenSilentAndFreshWithItsNextMessage) {
   w.fed("Unknown", seconds(21));  // ignored
 }
 
+TEST(SensorWatchdog, WithoutAStartTimeTheFirstMessageIsDueFromStartOrTheFirstMessage) {
+  using sstar::mission::SensorWatchdog;
+  SensorWatchdog w;
+  w.watch("CollisionSensor", seconds(1.0), std::nullopt);
+  w.watch("Pose", seconds(1.0), std::nullopt);
+  w.watch("MastState", seconds(1.0), seconds(10));  // due from 10 s
+  EXPECT_TRUE(w.waiting("CollisionSensor"));
+  EXPECT_FALSE(w.waiting("MastState"));
+  EXPECT_FALSE(w.waiting("Unknown"));
+  // A clock that has run for a while: nothing is due yet but MastState.
+  auto c = w.check(seconds(100));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].name, "MastState");
+  EXPECT_EQ(w.staleSensors(), std::vector<std::string>{"MastState"});
+  // CollisionSensor's publisher connects at 100 s; Pose's first message comes at 100.2 s.
+  w.start("CollisionSensor", seconds(100));
+  w.fed("Pose", seconds(100.2));
+  EXPECT_FALSE(w.waiting("CollisionSensor"));
+  EXPECT_FALSE(w.waiting("Pose"));
+  EXPECT_TRUE(w.check(seconds(101)).empty());
+  c = w.check(seconds(101.1));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].name, "CollisionSensor");
+  EXPECT_EQ(c[0].silent, seconds(1.1));
+  c = w.check(seconds(101.3));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].name, "Pose");
+  EXPECT_EQ(c[0].silent, seconds(1.1));
+  EXPECT_EQ(w.staleSensors(), (std::vector<std::string>{"CollisionSensor", "Pose", "MastState"}));
+  // A start after the count has begun changes nothing.
+  SensorWatchdog v;
+  v.watch("Pose", seconds(1.0), seconds(10));
+  v.start("Pose", seconds(10.8));
+  EXPECT_EQ(v.check(seconds(11.1)).size(), 1u);
+  v.watch("Odometry", seconds(1.0), std::nullopt);
+  v.fed("Odometry", seconds(20));
+  v.start("Odometry", seconds(20.8));
+  EXPECT_EQ(v.check(seconds(21.1)).size(), 1u);
+}
+
 }  // namespace

@@ -4,6 +4,7 @@
 // feeds it ROS time.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,15 @@ namespace sstar::mission {
 class SensorWatchdog {
  public:
   /// Watches `name`, which must deliver within `stale_after` (<= 0: not
-  /// watched). A sensor counts from `now` (the node's start): it has that
-  /// long for its first message.
-  void watch(const std::string& name, Duration stale_after, Time now);
+  /// watched). It has that long for its first message, counted from `from`
+  /// (the node's start); without `from`, the count starts with start() or
+  /// the first message, and until then the sensor cannot go stale.
+  void watch(const std::string& name, Duration stale_after, std::optional<Time> from);
+  /// The count for the first message of `name` starts at `now` (say, its
+  /// publisher has connected), if it has not started already.
+  void start(const std::string& name, Time now);
+  /// Whether `name` is watched and its count has not started.
+  bool waiting(const std::string& name) const;
   /// A message of `name` arrived at `now`.
   void fed(const std::string& name, Time now);
 
@@ -37,6 +44,7 @@ class SensorWatchdog {
     std::string name;
     Duration limit{0};
     Time last{0};
+    bool started = true;  ///< false: no count yet (watch() without `from`)
     bool stale = false;
     bool recovered = false;  ///< fed since it went stale; reported by check()
   };

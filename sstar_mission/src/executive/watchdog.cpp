@@ -9,19 +9,39 @@ SensorWatchdog::Entry* SensorWatchdog::find(const std::string& name) {
   return nullptr;
 }
 
-void SensorWatchdog::watch(const std::string& name, Duration stale_after, Time now) {
+void SensorWatchdog::watch(const std::string& name, Duration stale_after, std::optional<Time> from) {
   if (stale_after.count() <= 0) return;
   if (Entry* e = find(name)) {
     e->limit = stale_after;
     return;
   }
-  entries_.push_back(Entry{name, stale_after, now, false, false});
+  Entry e;
+  e.name = name;
+  e.limit = stale_after;
+  e.last = from.value_or(Time(0));
+  e.started = from.has_value();
+  entries_.push_back(e);
+}
+
+void SensorWatchdog::start(const std::string& name, Time now) {
+  Entry* e = find(name);
+  if (e == nullptr || e->started) return;
+  e->started = true;
+  e->last = now;
+}
+
+bool SensorWatchdog::waiting(const std::string& name) const {
+  for (const auto& e : entries_) {
+    if (e.name == name) return !e.started;
+  }
+  return false;
 }
 
 void SensorWatchdog::fed(const std::string& name, Time now) {
   Entry* e = find(name);
   if (e == nullptr) return;
-  if (now > e->last) e->last = now;
+  if (!e->started || now > e->last) e->last = now;
+  e->started = true;
   if (e->stale) {
     e->stale = false;
     e->recovered = true;
@@ -35,7 +55,7 @@ std::vector<SensorWatchdog::Change> SensorWatchdog::check(Time now) {
       e.recovered = false;
       out.push_back(Change{e.name, false, Duration(0)});
     }
-    if (!e.stale && now - e.last > e.limit) {
+    if (e.started && !e.stale && now - e.last > e.limit) {
       e.stale = true;
       out.push_back(Change{e.name, true, now - e.last});
     }

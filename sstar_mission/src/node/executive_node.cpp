@@ -572,10 +572,10 @@ class ExecutiveNode {
                    {robot::kCameraMast, "mast_command", "mast/command", 0, 0.1, 0.5}};
     }
     const auto& r = exec_->robot();
-    const sstar::Time now = clock_->now();
     for (const auto& s : sensors) {
       if (s.topics.empty()) throw std::runtime_error("sensor binding of '" + s.representation + "' names no topic");
       const std::string name = s.representation;
+      const size_t first_sub = subs_.size();
       auto wrong = [&](const char* want) {
         return std::runtime_error("sensor binding '" + s.type + "' needs representation '" + want +
                                   "', not '" + s.representation + "'");
@@ -634,10 +634,16 @@ class ExecutiveNode {
                                  "' (bumpers, ranges, odometry, locomotor_status, mast_status, joint_states, "
                                  "stereo)");
       }
-      watchdog_.watch(name, sstar::seconds(s.stale_after), now);
+      // In ROS time, a sensor's first message is due stale_after from when
+      // its subscription has a publisher (checkSensors): the node may start
+      // before the simulator's clock, or join one that has run for a while.
+      // In wall time it is due from now, so one that never connects is
+      // stale after ~wall_stale_after.
+      watchdog_.watch(name, sstar::seconds(s.stale_after), std::nullopt);
       wall_watchdog_.watch(name, s.stale_after > 0 ? sstar::seconds(wall_stale_after_) : sstar::Duration(0),
                            wallNow());
       sensor_topics_[name] = s.topics;
+      sensor_subs_[name].assign(subs_.begin() + static_cast<std::ptrdiff_t>(first_sub), subs_.end());
     }
     for (const auto& a : actuators) {
       if (a.type == "twist" || a.type == "locomotor_velocity" || a.type == "wheel_speeds") {
@@ -995,8 +1001,18 @@ class ExecutiveNode {
   }
 
   void checkSensors() {
+    const sstar::Time now = clock_->now();
+    // A sensor's ROS-time count starts once its subscription has a publisher
+    // (and, under /clock, once there is a ROS time: zero before the first tick).
+    if (now != sstar::Time(0)) {
+      for (const auto& [name, subs] : sensor_subs_) {
+        if (watchdog_.waiting(name) &&
+            std::any_of(subs.begin(), subs.end(), [](const ros::Subscriber& s) { return s.getNumPublishers() > 0; }))
+          watchdog_.start(name, now);
+      }
+    }
     // Stale in ROS time, or in wall time (the clock stopped with the simulator).
-    auto changes = watchdog_.check(clock_->now());
+    auto changes = watchdog_.check(now);
     for (auto& c : wall_watchdog_.check(wallNow())) {
       c.wall = true;
       changes.push_back(c);
@@ -1381,6 +1397,7 @@ class ExecutiveNode {
   sstar::mission::SensorWatchdog watchdog_, wall_watchdog_;
   double wall_stale_after_ = 3.0;
   std::map<std::string, std::vector<std::string>> sensor_topics_;
+  std::map<std::string, std::vector<ros::Subscriber>> sensor_subs_;  ///< each sensor's subscriptions
   std::vector<robot::RangeReading> ranges_;
   /// A range finder's pose in the base frame (from tf, looked up once).
   struct Mount {
