@@ -714,7 +714,11 @@ class ExecutiveNode {
   }
 
   void fed(const std::string& name) {
-    watchdog_.fed(name, clock_->now());
+    // Under /clock, ROS time is zero until the first tick: a message before
+    // it starts no ROS-time count (checkSensors starts it at the first ROS
+    // time), or the clock's first jump would make the sensor stale.
+    const sstar::Time now = clock_->now();
+    if (now != sstar::Time(0)) watchdog_.fed(name, now);
     wall_watchdog_.fed(name, wallNow());
   }
   static sstar::Time wallNow() {
