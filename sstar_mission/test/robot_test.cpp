@@ -418,6 +418,19 @@ TEST(Robot, WanderDrivesAndTurnsAwayFromObstaclesAhead) {
   r.reps.proximity->set(blocked, "world", r.clock->now());
   r.step(0.2);
   EXPECT_LT(r.reps.locomotor->get().turn_rate, 0.0);
+  // Nearer than 0.2 m ahead it backs off, straight, and then turns the way
+  // it chose (right), the left reading now the farther one.
+  blocked.readings[0].range = 0.1;
+  blocked.readings[1].range = 3.0;
+  r.reps.proximity->set(blocked, "world", r.clock->now());
+  r.step(0.2);
+  EXPECT_LT(r.reps.locomotor->get().speed, 0.0);
+  EXPECT_EQ(r.reps.locomotor->get().turn_rate, 0.0);
+  blocked.readings[0].range = 0.25;
+  r.reps.proximity->set(blocked, "world", r.clock->now());
+  r.step(0.2);
+  EXPECT_EQ(r.reps.locomotor->get().speed, 0.0);
+  EXPECT_LT(r.reps.locomotor->get().turn_rate, 0.0);
 }
 
 TEST(Robot, WaitEndsAfterItsTime) {

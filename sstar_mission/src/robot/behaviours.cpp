@@ -473,9 +473,17 @@ class Wander final : public PureBehaviour {
     const double ahead = p.nearestWithin(0, 40 * kDeg);
     const double left = p.nearestWithin(60 * kDeg, 30 * kDeg);
     const double right = p.nearestWithin(-60 * kDeg, 30 * kDeg);
-    constexpr double kAvoid = 0.8;  // m
+    constexpr double kAvoid = 0.8;   // m
+    constexpr double kTooNear = 0.2;  // m
     Velocity v{speed, 0};
-    if (ahead < kAvoid) {
+    if (ahead < kTooNear) {
+      // Too near to turn: a corner of the body may already touch it (a
+      // sphere's bulge meets the body above the bumpers), and turning in
+      // place into it would hold the rover for good. Back off, slowly and
+      // straight, keeping the side it will turn to.
+      if (turning_ == 0) turning_ = left >= right ? 1 : -1;
+      v.speed = -0.3 * speed;
+    } else if (ahead < kAvoid) {
       // Slow down and turn towards the more open side, chosen once and kept
       // until the way ahead is clear: side readings that flicker would
       // otherwise swap the turn every cycle and, stopped in front of an
